@@ -1,0 +1,54 @@
+cmake_minimum_required(VERSION 3.25)
+project(Granum VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GRANUM_BUILD_TESTS "Build the test suite" ON)
+option(GRANUM_BUILD_BENCHMARKS "Build benchmarks" ON)
+option(GRANUM_WERROR "Treat warnings in Granum's own code as errors" OFF)
+option(GRANUM_SANITIZE "Build with AddressSanitizer + UBSan" OFF)
+
+include(GNUInstallDirs)
+set(GRANUM_PLUGIN_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/granum/plugins")
+set(GRANUM_SHARE_INSTALL_DIR "${CMAKE_INSTALL_DATADIR}/granum")
+# Plugins of the build tree land in one folder so the CLI and tests find them without installing.
+set(GRANUM_BUILD_PLUGIN_DIR "${CMAKE_BINARY_DIR}/plugins")
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
+find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenMP)
+
+# Warnings for Granum's own code only (never for third-party headers: they come in as SYSTEM).
+add_library(granum_warnings INTERFACE)
+target_compile_options(granum_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(GRANUM_WERROR)
+  target_compile_options(granum_warnings INTERFACE -Werror)
+endif()
+if(GRANUM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_subdirectory(framework)
+add_subdirectory(plugins)
+
+if(GRANUM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(GRANUM_BUILD_BENCHMARKS AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/CMakeLists.txt")
+  add_subdirectory(benchmarks)
+endif()
+
+install(DIRECTORY share/ DESTINATION ${GRANUM_SHARE_INSTALL_DIR} PATTERN "cmake" EXCLUDE)
+include(cmake/GranumInstall.cmake)

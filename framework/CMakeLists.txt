@@ -1,0 +1,67 @@
+# libgranum is built from modules. Each module is a static PIC library over framework/src/<module>/*.cpp so that
+# a unit test (and a developer) can build one module alone; libgranum.so links them all in whole.
+set(GRANUM_INCLUDE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/include")
+configure_file(include/granum/version.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/include/granum/version.hpp" @ONLY)
+
+function(granum_module name)
+  cmake_parse_arguments(M "" "" "DEPENDS" ${ARGN})
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.cpp")
+  # A module still being written may have no sources yet; an empty unit keeps the target valid.
+  set(stub "${CMAKE_CURRENT_BINARY_DIR}/module_${name}.cpp")
+  if(NOT EXISTS "${stub}")
+    file(WRITE "${stub}" "// module ${name}\n")
+  endif()
+  add_library(granum_${name} STATIC ${srcs} ${stub})
+  target_include_directories(granum_${name} PUBLIC
+    $<BUILD_INTERFACE:${GRANUM_INCLUDE_DIR}>
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(granum_${name} PUBLIC Eigen3::Eigen fmt::fmt spdlog::spdlog ${M_DEPENDS}
+                                        PRIVATE $<BUILD_INTERFACE:granum_warnings>)
+  target_compile_definitions(granum_${name} PUBLIC GRANUM_BUILDING_CORE)
+  set_property(GLOBAL APPEND PROPERTY GRANUM_MODULES granum_${name})
+endfunction()
+
+# Module graph (a module may use only those it depends on):
+granum_module(core DEPENDS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Boost::filesystem ${CMAKE_DL_LIBS})
+granum_module(io DEPENDS granum_core)
+granum_module(geometry DEPENDS granum_core)
+granum_module(analysis DEPENDS granum_geometry granum_io)
+granum_module(output DEPENDS granum_geometry granum_io)
+granum_module(study DEPENDS granum_io)
+granum_module(trace DEPENDS granum_study)
+granum_module(engine DEPENDS granum_geometry granum_analysis granum_output)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(granum_engine PUBLIC OpenMP::OpenMP_CXX)
+endif()
+
+get_property(modules GLOBAL PROPERTY GRANUM_MODULES)
+set(module_objects "")
+foreach(m ${modules})
+  list(APPEND module_objects $<TARGET_OBJECTS:${m}>)
+endforeach()
+add_library(granum SHARED src/api/interfaces.cpp ${module_objects})
+add_dependencies(granum ${modules})
+add_library(granum::framework ALIAS granum)
+target_include_directories(granum PUBLIC
+  $<BUILD_INTERFACE:${GRANUM_INCLUDE_DIR}>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(granum PUBLIC Eigen3::Eigen fmt::fmt spdlog::spdlog tomlplusplus::tomlplusplus
+                                                   nlohmann_json::nlohmann_json Boost::filesystem ${CMAKE_DL_LIBS}
+                      PRIVATE granum_warnings)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(granum PUBLIC OpenMP::OpenMP_CXX)
+endif()
+set_target_properties(granum PROPERTIES OUTPUT_NAME granum VERSION ${PROJECT_VERSION} SOVERSION 0
+                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+add_executable(granum_cli app/granum_main.cpp)
+set_target_properties(granum_cli PROPERTIES OUTPUT_NAME granum RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
+                      INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+target_link_libraries(granum_cli PRIVATE granum nlohmann_json::nlohmann_json granum_warnings)
+target_compile_definitions(granum_cli PRIVATE
+  GRANUM_BUILD_PLUGIN_DIR="${GRANUM_BUILD_PLUGIN_DIR}"
+  GRANUM_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${GRANUM_PLUGIN_INSTALL_DIR}"
+  GRANUM_SOURCE_SHARE_DIR="${CMAKE_SOURCE_DIR}/share"
+  GRANUM_INSTALL_SHARE_DIR="${CMAKE_INSTALL_PREFIX}/${GRANUM_SHARE_INSTALL_DIR}")

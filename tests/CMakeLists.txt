@@ -1,0 +1,33 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+# One Catch2 main for every test executable (CATCH_CONFIG_MAIN only there).
+add_library(granum_catch_main OBJECT main.cpp)
+target_link_libraries(granum_catch_main PUBLIC Catch2::Catch2)
+
+set(GRANUM_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
+get_filename_component(GRANUM_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" ABSOLUTE)
+
+# granum_unit_test(<module>): tests/unit/<module>/*.cpp -> test_<module>, linked against that module alone.
+function(granum_unit_test module)
+  file(GLOB srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/unit/${module}/*.cpp")
+  if(NOT srcs)
+    return()
+  endif()
+  add_executable(test_${module} ${srcs} $<TARGET_OBJECTS:granum_catch_main>)
+  target_link_libraries(test_${module} PRIVATE granum_${module} Catch2::Catch2 granum_warnings ${ARGN})
+  target_compile_definitions(test_${module} PRIVATE
+    GRANUM_TEST_DATA_DIR="${GRANUM_TEST_DATA_DIR}"
+    GRANUM_SHARED_DIR="${GRANUM_SHARED_DIR}"
+    GRANUM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    GRANUM_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  catch_discover_tests(test_${module} TEST_PREFIX "${module}: " PROPERTIES LABELS "unit;${module}")
+endfunction()
+
+foreach(m core io geometry analysis output study trace engine)
+  granum_unit_test(${m})
+endforeach()
+
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt")
+  add_subdirectory(integration)
+endif()
