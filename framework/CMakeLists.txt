@@ -40,7 +40,7 @@ set(module_objects "")
 foreach(m ${modules})
   list(APPEND module_objects $<TARGET_OBJECTS:${m}>)
 endforeach()
-add_library(granum SHARED src/api/interfaces.cpp ${module_objects})
+add_library(granum SHARED ${module_objects})
 add_dependencies(granum ${modules})
 add_library(granum::framework ALIAS granum)
 target_include_directories(granum PUBLIC

@@ -1,0 +1,26 @@
+#pragma once
+// Observers measure the run: the angle of repose, a mass check, VTK frames, energies. Called every `every()` steps
+// (one virtual call, never per particle from the core). results() are the named numbers a calibration study uses.
+#include <map>
+#include <string>
+
+#include "granum/api/sim_view.hpp"
+#include "granum/export.hpp"
+
+namespace granum {
+
+class GRANUM_API Observer {
+ public:
+  virtual ~Observer();
+  virtual void on_start(const SimView&) {}
+  virtual void on_step(const SimView& view) = 0;
+  virtual void on_finish(const SimView&) {}
+  // Steps between calls; 0 = only at start and finish.
+  virtual long long every(Real dt) const = 0;
+  // Named results, e.g. {"aor_mean_deg": 36.2}. Keys are prefixed by the observer's name in results.json.
+  virtual std::map<std::string, Real> results() const { return {}; }
+  // A failed check (e.g. mass tolerance exceeded): non-empty message makes the run exit with code 3.
+  virtual std::string failure() const { return {}; }
+};
+
+}  // namespace granum
