@@ -31,6 +31,7 @@ granum_module(output DEPENDS granum_geometry granum_io)
 granum_module(study DEPENDS granum_io)
 granum_module(trace DEPENDS granum_study)
 granum_module(engine DEPENDS granum_geometry granum_analysis granum_output)
+granum_module(scenario DEPENDS granum_engine)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(granum_engine PUBLIC OpenMP::OpenMP_CXX)
 endif()
@@ -56,7 +57,8 @@ endif()
 set_target_properties(granum PROPERTIES OUTPUT_NAME granum VERSION ${PROJECT_VERSION} SOVERSION 0
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
-add_executable(granum_cli app/granum_main.cpp)
+file(GLOB cli_sources CONFIGURE_DEPENDS app/*.cpp)
+add_executable(granum_cli ${cli_sources})
 set_target_properties(granum_cli PROPERTIES OUTPUT_NAME granum RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
                       INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 target_link_libraries(granum_cli PRIVATE granum nlohmann_json::nlohmann_json granum_warnings)

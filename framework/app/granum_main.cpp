@@ -1,1 +1,82 @@
-int main() { return 0; }
+// `granum`: a thin command line over libgranum. Exit codes: 0 ok, 2 bad input, 3 runtime failure.
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <iostream>
+
+#include "cli_common.hpp"
+#include "granum/diagnostics.hpp"
+#include "granum/study/study_cli.hpp"
+#include "granum/version.hpp"
+
+namespace {
+
+void usage(std::FILE* to) {
+  fmt::print(to,
+             "usage: granum <command> [options]\n\n"
+             "commands:\n"
+             "  run SCENARIO [--set key=value]... [--output DIR] [--force] [--threads N]\n"
+             "                               run a scenario\n"
+             "  check SCENARIO [--set key=value]...\n"
+             "                               validate a scenario and build its objects, without stepping\n"
+             "  plugins [KIND] | plugins show KIND NAME | plugins --markdown [FILE]\n"
+             "                               list plugins and their parameters\n"
+             "  study fit|anova|optimize ...  response surfaces, ANOVA, desirability (see `granum study`)\n"
+             "  --version                    print the version and the plugin ABI stamp\n\n"
+             "global options: --log-level trace|debug|info|warn|error (default info)\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace granum;
+  cli::Args a;
+  std::string level = "info";
+  for (int i = 1; i < argc; ++i) {
+    std::string s = argv[i];
+    if (s == "--log-level" && i + 1 < argc) {
+      level = argv[++i];
+      continue;
+    }
+    a.items.push_back(s);
+  }
+  if (a.done()) {
+    usage(stderr);
+    return cli::kBadInput;
+  }
+  const std::string cmd = a.next();
+  try {
+    if (cmd == "--version" || cmd == "version") {
+      fmt::print("granum {}\nplugin ABI: {}\n", GRANUM_VERSION_STRING, core_abi_tag());
+      return cli::kOk;
+    }
+    if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+      usage(stdout);
+      return cli::kOk;
+    }
+    if (cmd == "plugins") return cli::cmd_plugins(a);
+    if (cmd == "run" || cmd == "check") {
+      auto log = cli::make_logger(level);
+      return cli::cmd_run(a, cmd == "check", *log);
+    }
+    if (cmd == "study") {
+      std::vector<std::string> rest(a.items.begin() + static_cast<long>(a.pos), a.items.end());
+      return study::run_study_cli(rest);
+    }
+    fmt::print(stderr, "granum: unknown command '{}'\n\n", cmd);
+    usage(stderr);
+    return cli::kBadInput;
+  } catch (const ConfigError& e) {
+    std::cerr << e.diagnostics().str();
+    return cli::kBadInput;
+  } catch (const PluginError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return cli::kBadInput;
+  } catch (const SimulationError& e) {
+    fmt::print(stderr, "error: simulation failed: {}\n", e.what());
+    return cli::kRuntimeFailure;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return cli::kRuntimeFailure;
+  }
+}

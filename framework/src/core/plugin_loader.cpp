@@ -130,6 +130,11 @@ void PluginLoader::add_search_dir(const fs::path& dir) {
   dirs_.push_back(dir);
 }
 
+void PluginLoader::add_search_dir_front(const fs::path& dir) {
+  dirs_.erase(std::remove(dirs_.begin(), dirs_.end(), dir), dirs_.end());
+  dirs_.insert(dirs_.begin(), dir);
+}
+
 void PluginLoader::add_env_search_dirs() {
   if (const char* env = std::getenv("GRANUM_PLUGIN_PATH")) {
     for (const auto& d : split(env, ':'))
@@ -200,7 +205,14 @@ bool PluginLoader::ensure(Kind kind, const std::string& name) {
   for (int pass = 0; pass < 2; ++pass) {
     for (const auto& f : discover()) {
       if (pass == 0 && f.filename().string().rfind(prefix, 0) != 0) continue;
-      load(f);
+      try {
+        load(f);
+      } catch (const PluginError& e) {
+        // A broken library elsewhere in the path must not hide the plugin asked for; report it if nothing is found.
+        if (std::find(scan_errors_.begin(), scan_errors_.end(), e.what()) == scan_errors_.end())
+          scan_errors_.push_back(e.what());
+        continue;
+      }
       if (registry_.find(kind, name)) return true;
     }
   }

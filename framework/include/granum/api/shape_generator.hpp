@@ -6,14 +6,12 @@
 
 #include "granum/core/types.hpp"
 #include "granum/export.hpp"
+#include "granum/geometry/shape_template.hpp"
 
 namespace granum {
 
-struct ShapeTemplate {
-  std::vector<Vec3> offsets;  // sphere centres, any body frame (the core recentres on the COM and principal axes)
-  std::vector<Real> radii;    // m
-};
-
+// ShapeTemplate (granum/geometry/shape_template.hpp): a generator fills offsets and radii in any frame; the core
+// recentres them on the COM and principal axes and fills mass_properties.
 struct ShapeClass {
   std::string label;          // e.g. "6.50x3.50 mm"
   ShapeTemplate shape;

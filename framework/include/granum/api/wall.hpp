@@ -3,6 +3,7 @@
 // step (update pose) and once per neighbour rebuild (candidates) and once per step for all candidates (exact
 // geometry), never once per contact.
 #include <array>
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -64,6 +65,11 @@ class GRANUM_API Wall {
   virtual Frame frame() const { return {}; }
   // Angular velocity of the wall's rigid motion (rad/s, world), for regime estimates.
   virtual Vec3 angular_velocity() const { return Vec3::Zero(); }
+  // Upper bound of how fast the wall's surface moves IN SPACE (m/s) at the current time; the engine adds
+  // bound * dt to the displacement that triggers a neighbour rebuild (candidates are found with a skin). 0 for a
+  // static wall or one whose surface maps onto itself (a drum spinning about its axis). The default, +infinity,
+  // is always correct (candidates rebuilt every step) but slow.
+  virtual Real surface_speed_bound() const { return std::numeric_limits<Real>::infinity(); }
 };
 
 }  // namespace granum

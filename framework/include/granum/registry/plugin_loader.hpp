@@ -24,6 +24,8 @@ class GRANUM_API PluginLoader {
 
   // Directories searched, in order (scenario [plugins] paths first, then GRANUM_PLUGIN_PATH, then the install dir).
   void add_search_dir(const std::filesystem::path& dir);
+  // Scenario-local directories are searched before everything else.
+  void add_search_dir_front(const std::filesystem::path& dir);
   const std::vector<std::filesystem::path>& search_dirs() const { return dirs_; }
   // Appends the directories listed in $GRANUM_PLUGIN_PATH (colon separated).
   void add_env_search_dirs();
@@ -39,12 +41,15 @@ class GRANUM_API PluginLoader {
   // Candidate plugin files (granum_*.so) in the search path.
   std::vector<std::filesystem::path> discover() const;
   const std::vector<std::shared_ptr<const PluginLibrary>>& libraries() const { return loaded_; }
+  // Libraries that failed to load while ensure() scanned the search path.
+  const std::vector<std::string>& scan_errors() const { return scan_errors_; }
 
  private:
   Registry& registry_;
   std::vector<std::filesystem::path> dirs_;
   std::vector<std::shared_ptr<const PluginLibrary>> loaded_;
   std::vector<std::filesystem::path> loaded_paths_;
+  std::vector<std::string> scan_errors_;
 };
 
 }  // namespace granum

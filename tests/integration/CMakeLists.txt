@@ -1,0 +1,18 @@
+# Tests that go through libgranum.so, the real plugins and the granum executable.
+add_subdirectory(${CMAKE_SOURCE_DIR}/tests/plugins ${CMAKE_BINARY_DIR}/test_plugins_build)
+
+file(GLOB srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+add_executable(test_integration ${srcs} $<TARGET_OBJECTS:granum_catch_main>)
+target_link_libraries(test_integration PRIVATE granum Catch2::Catch2 nlohmann_json::nlohmann_json granum_warnings)
+get_property(plugin_targets GLOBAL PROPERTY GRANUM_PLUGIN_TARGETS)
+add_dependencies(test_integration granum_cli granum_test_good granum_test_bad_abi granum_test_no_entry
+                 granum_test_duplicate granum_test_empty ${plugin_targets})
+target_compile_definitions(test_integration PRIVATE
+  GRANUM_TEST_PLUGIN_DIR="${GRANUM_TEST_PLUGIN_DIR}"
+  GRANUM_BUILD_PLUGIN_DIR="${GRANUM_BUILD_PLUGIN_DIR}"
+  GRANUM_EXE="$<TARGET_FILE:granum_cli>"
+  GRANUM_TEST_DATA_DIR="${GRANUM_TEST_DATA_DIR}"
+  GRANUM_SHARED_DIR="${GRANUM_SHARED_DIR}"
+  GRANUM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  GRANUM_BINARY_DIR="${CMAKE_BINARY_DIR}")
+catch_discover_tests(test_integration TEST_PREFIX "integration: " PROPERTIES LABELS "integration")
