@@ -24,7 +24,7 @@ function(granum_unit_test module)
   catch_discover_tests(test_${module} TEST_PREFIX "${module}: " PROPERTIES LABELS "unit;${module}")
 endfunction()
 
-foreach(m core io geometry analysis output study trace engine scenario)
+foreach(m core io geometry analysis output study trace engine scenario campaign)
   granum_unit_test(${m})
 endforeach()
 

@@ -28,5 +28,6 @@ std::filesystem::path share_dir();
 
 int cmd_plugins(Args& a);
 int cmd_run(Args& a, bool check_only, spdlog::logger& log);
+int cmd_study_run(Args& a);
 
 }  // namespace granum::cli

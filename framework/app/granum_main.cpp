@@ -21,6 +21,8 @@ void usage(std::FILE* to) {
              "                               validate a scenario and build its objects, without stepping\n"
              "  plugins [KIND] | plugins show KIND NAME | plugins --markdown [FILE]\n"
              "                               list plugins and their parameters\n"
+             "  study run STUDY.toml [--resume] [--jobs N]\n"
+             "                               run a calibration campaign (design points as scenario runs)\n"
              "  study fit|anova|optimize ...  response surfaces, ANOVA, desirability (see `granum study`)\n"
              "  --version                    print the version and the plugin ABI stamp\n\n"
              "global options: --log-level trace|debug|info|warn|error (default info)\n");
@@ -58,6 +60,10 @@ int main(int argc, char** argv) {
     if (cmd == "run" || cmd == "check") {
       auto log = cli::make_logger(level);
       return cli::cmd_run(a, cmd == "check", *log);
+    }
+    if (cmd == "study" && !a.done() && a.peek() == "run") {
+      a.next();
+      return cli::cmd_study_run(a);
     }
     if (cmd == "study") {
       std::vector<std::string> rest(a.items.begin() + static_cast<long>(a.pos), a.items.end());
