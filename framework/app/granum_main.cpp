@@ -7,6 +7,7 @@
 #include "cli_common.hpp"
 #include "granum/diagnostics.hpp"
 #include "granum/study/study_cli.hpp"
+#include "granum/trace/trace_cli.hpp"
 #include "granum/version.hpp"
 
 namespace {
@@ -24,6 +25,8 @@ void usage(std::FILE* to) {
              "  study run STUDY.toml [--resume] [--jobs N]\n"
              "                               run a calibration campaign (design points as scenario runs)\n"
              "  study fit|anova|optimize ...  response surfaces, ANOVA, desirability (see `granum study`)\n"
+             "  trace TRACE.toml | trace --data DATA.csv --factors A,B --response COL --candidates LIST --json OUT\n"
+             "                               trace the model-data residual to a missing effect\n"
              "  --version                    print the version and the plugin ABI stamp\n\n"
              "global options: --log-level trace|debug|info|warn|error (default info)\n");
 }
@@ -68,6 +71,10 @@ int main(int argc, char** argv) {
     if (cmd == "study") {
       std::vector<std::string> rest(a.items.begin() + static_cast<long>(a.pos), a.items.end());
       return study::run_study_cli(rest);
+    }
+    if (cmd == "trace") {
+      std::vector<std::string> rest(a.items.begin() + static_cast<long>(a.pos), a.items.end());
+      return trace::run_trace_cli(rest);
     }
     fmt::print(stderr, "granum: unknown command '{}'\n\n", cmd);
     usage(stderr);

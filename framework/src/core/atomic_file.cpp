@@ -19,7 +19,10 @@ namespace {
 
 void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
   const auto dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-  std::string tmpl = (dir / ("." + path.filename().string() + ".tmpXXXXXX")).string();
+  std::string name = path.filename().string();
+  name.insert(0, 1, '.');
+  name.append(".tmpXXXXXX");
+  std::string tmpl = (dir / name).string();
   const int fd = ::mkstemp(tmpl.data());
   if (fd < 0) fail("cannot create temporary file for", path);
   const char* p = content.data();

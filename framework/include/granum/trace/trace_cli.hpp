@@ -1,0 +1,37 @@
+#pragma once
+// `granum trace ...`: the command-line front end of the surrogate-level trace.
+//   granum trace --data DATA.csv --factors A,B --response COL[,COL2,...] [--model quadratic] --candidates LIST
+//                [--replicates all|mean] [--run-order COL] [--covariates COL,...] --json OUT.json
+//                [--report OUT.md] [--plot OUT.svg] [--alpha 0.05]
+//   granum trace TRACE.toml
+#include <string>
+#include <vector>
+
+#include "granum/trace/dataset.hpp"
+
+namespace granum::trace {
+
+// Everything one trace run needs, from the command line or a TOML trace file.
+struct TraceSpec {
+  DataSpec data;
+  std::string model = "quadratic";
+  std::vector<std::string> candidates;
+  double alpha = 0.05;
+  std::string json, report, plot;  // output paths; json is required
+  std::string title = "Trace";
+  std::string data_as_written;  // the data path as the user wrote it (reported instead of the resolved path)
+};
+
+// Reads a TOML trace file (see docs/trace.md). Relative paths are resolved against the file's folder.
+// Throws std::runtime_error "file:line:column: error: ..." on bad input.
+TraceSpec read_trace_file(const std::string& path);
+
+// Runs a spec: reads the data, traces, writes the outputs (atomically). Throws on bad input.
+void run_trace_spec(const TraceSpec& spec);
+
+const char* trace_usage();
+
+// args exclude the program name and the word "trace". Returns 0 on success, 2 on bad input (message on stderr).
+int run_trace_cli(const std::vector<std::string>& args);
+
+}  // namespace granum::trace

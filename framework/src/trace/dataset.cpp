@@ -1,0 +1,106 @@
+// Measured data: CSV -> long-form observations grouped into conditions.
+#include "granum/trace/dataset.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "granum/io/csv_table.hpp"
+#include "granum/study/response_surface.hpp"
+
+namespace granum::trace {
+
+std::vector<int> TraceData::rows_of(int group) const {
+  std::vector<int> r;
+  for (std::size_t i = 0; i < condition.size(); ++i)
+    if (condition[i] == group) r.push_back(static_cast<int>(i));
+  return r;
+}
+
+std::vector<int> TraceData::rows_without(int group) const {
+  std::vector<int> r;
+  for (std::size_t i = 0; i < condition.size(); ++i)
+    if (condition[i] != group) r.push_back(static_cast<int>(i));
+  return r;
+}
+
+TraceData make_trace_data(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, std::vector<std::string> factors,
+                          std::string response) {
+  if (x.rows() != y.size()) throw std::invalid_argument("trace data: as many responses as factor rows are needed");
+  if (x.cols() != static_cast<long>(factors.size()))
+    throw std::invalid_argument("trace data: one factor name per column is needed");
+  if (!x.allFinite() || !y.allFinite()) throw std::invalid_argument("trace data: values must be finite");
+  TraceData d;
+  d.factors = std::move(factors);
+  d.response = std::move(response);
+  d.x = x;
+  d.y = y;
+  d.condition = study::replicate_groups(x);
+  int g = 0;
+  for (int c : d.condition) g = std::max(g, c + 1);
+  d.conditions.resize(g, x.cols());
+  for (std::size_t i = d.condition.size(); i-- > 0;) d.conditions.row(d.condition[i]) = x.row(static_cast<long>(i));
+  d.source_row.assign(static_cast<std::size_t>(x.rows()), 0);
+  return d;
+}
+
+TraceData read_trace_data(const DataSpec& spec) {
+  const auto t = io::CsvTable::read(spec.path);
+  if (spec.factors.empty()) throw io::CsvError(t.source(), 1, 1, "no factor columns named");
+  if (spec.responses.empty()) throw io::CsvError(t.source(), 1, 1, "no response column named");
+  std::vector<std::size_t> fcol, rcol, ccol;
+  for (const auto& f : spec.factors) fcol.push_back(t.column_index(f));
+  for (const auto& r : spec.responses) rcol.push_back(t.column_index(r));
+  for (const auto& c : spec.covariates) ccol.push_back(t.column_index(c));
+  const bool has_order = !spec.run_order.empty();
+  const std::size_t ocol = has_order ? t.column_index(spec.run_order) : 0;
+  if (t.rows() == 0) throw io::CsvError(t.source(), 2, 1, "no data rows");
+
+  const bool wide_all = spec.replicates == ReplicateMode::All;
+  const std::size_t per_row = wide_all ? rcol.size() : 1;
+  const long n = static_cast<long>(t.rows() * per_row);
+  Eigen::MatrixXd x(n, static_cast<long>(fcol.size()));
+  Eigen::VectorXd y(n), order(n);
+  std::vector<Eigen::VectorXd> cov(ccol.size(), Eigen::VectorXd(n));
+  std::vector<int> src(static_cast<std::size_t>(n));
+  long i = 0;
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    auto finite = [&](std::size_t c) {
+      const double v = t.number(r, c);
+      if (!std::isfinite(v)) throw t.error_at(r, c, "value is not finite");
+      return v;
+    };
+    std::vector<double> xs;
+    for (auto c : fcol) xs.push_back(finite(c));
+    std::vector<double> ys;
+    for (auto c : rcol) ys.push_back(finite(c));
+    const double o = has_order ? finite(ocol) : 0.0;
+    std::vector<double> cs;
+    for (auto c : ccol) cs.push_back(finite(c));
+    if (!wide_all) {
+      double m = 0;
+      for (double v : ys) m += v;
+      ys = {m / static_cast<double>(ys.size())};  // unrounded mean of the row's columns
+    }
+    for (double v : ys) {
+      for (std::size_t f = 0; f < xs.size(); ++f) x(i, static_cast<long>(f)) = xs[f];
+      y(i) = v;
+      order(i) = o;
+      for (std::size_t c = 0; c < cs.size(); ++c) cov[c](i) = cs[c];
+      src[static_cast<std::size_t>(i)] = static_cast<int>(t.line_of(r));
+      ++i;
+    }
+  }
+  std::string label = spec.responses.size() == 1 ? spec.responses.front()
+                      : fmt::format("{} ({} of {} columns)", spec.responses.front() + "..",
+                                    wide_all ? "all values" : "row means", spec.responses.size());
+  TraceData d = make_trace_data(x, y, spec.factors, label);
+  d.source = t.source();
+  d.source_row = src;
+  if (has_order) d.run_order = order;
+  for (std::size_t c = 0; c < ccol.size(); ++c) d.covariates[spec.covariates[c]] = cov[c];
+  return d;
+}
+
+}  // namespace granum::trace

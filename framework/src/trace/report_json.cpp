@@ -1,0 +1,117 @@
+// trace.json: the machine-readable result. Keys listed in docs/trace.md are stable; NaN/inf become null.
+#include <cmath>
+
+#include "granum/io/json_file.hpp"
+#include "granum/trace/trace_report.hpp"
+
+namespace granum::trace {
+
+using nlohmann::json;
+
+namespace {
+json num(double v) { return io::finite_or_null(v); }
+
+json point(const std::vector<std::string>& f, const Eigen::VectorXd& x) {
+  json j = json::object();
+  for (std::size_t i = 0; i < f.size(); ++i) j[f[i]] = num(x(static_cast<long>(i)));
+  return j;
+}
+
+json lof_json(const LackOfFit& l) {
+  return {{"testable", l.testable}, {"f", num(l.f)}, {"p_value", num(l.p_value)},
+          {"ss_lack_of_fit", num(l.ss_lack_of_fit)}, {"df_lack_of_fit", l.df_lack_of_fit},
+          {"ss_pure_error", num(l.ss_pure_error)}, {"df_pure_error", l.df_pure_error},
+          {"message", l.message}};
+}
+
+json errors_json(const ErrorSummary& e) {
+  return {{"rmse", num(e.rmse)}, {"loo_rmse", num(e.loo_rmse)}, {"max_abs", num(e.max_abs)},
+          {"loo_max_abs", num(e.loo_max_abs)}, {"loo_estimable", e.loo_estimable},
+          {"pure_error_sd", num(e.pure_error_sd)}, {"pure_error_relative", num(e.pure_error_relative)},
+          {"press", num(e.press)}, {"pred_r2", num(e.pred_r2)}, {"r2", num(e.r2)},
+          {"lack_of_fit_p", num(e.lack_of_fit.p_value)}, {"lack_of_fit", lof_json(e.lack_of_fit)}};
+}
+
+const char* kind_name(CandidateKind k) {
+  switch (k) {
+    case CandidateKind::Term: return "term";
+    case CandidateKind::Transform: return "transform";
+    case CandidateKind::Drift: return "drift";
+    case CandidateKind::Covariate: return "covariate";
+  }
+  return "?";
+}
+}  // namespace
+
+json trace_to_json(const TraceResult& r) {
+  json j;
+  j["format"] = "granum.trace/1";
+  j["factors"] = r.factors;
+  j["response"] = r.response;
+  j["n_observations"] = r.n;
+  j["n_conditions"] = r.conditions;
+  j["alpha"] = r.alpha;
+  json coef = json::array();
+  for (std::size_t i = 0; i < r.declared_terms.size(); ++i)
+    coef.push_back({{"term", r.declared_terms[i]}, {"coded", num(r.declared_coefficients[i])}});
+  j["declared_model"] = {{"terms", r.declared_terms}, {"coefficients", coef}};
+  j["residual"] = lof_json(r.residual);
+  j["residual"]["significant"] = r.significant;
+  json ranking = json::array(), skipped = json::array();
+  for (const auto& c : r.candidates) {
+    json e = {{"name", c.candidate.name}, {"kind", kind_name(c.candidate.kind)}, {"status", c.status}};
+    if (!c.evaluated) { skipped.push_back(e); continue; }
+    e["rank"] = c.rank;
+    e["delta_bic"] = num(c.delta_bic);
+    e["delta_aic"] = num(c.delta_aic);
+    e["test"] = c.test;
+    e["statistic"] = num(c.statistic);
+    e["p_value"] = num(c.p_value);
+    e["strength"] = num(c.strength);
+    e["strength_se"] = num(c.strength_se);
+    e["strength_used"] = num(c.strength_used);
+    e["strength_ci"] = {num(c.ci_low), num(c.ci_high)};
+    e["strength_ci_open"] = {c.ci_low_open, c.ci_high_open};
+    e["ci_method"] = c.ci_method;
+    e["off_value"] = c.candidate.off_value();
+    if (c.candidate.kind == CandidateKind::Transform && std::isfinite(c.candidate.named_value)) {
+      e["named_value"] = c.candidate.named_value;
+      e["named_value_in_ci"] = c.named_value_in_ci;
+    }
+    e["match"] = num(c.match);
+    e["loo_rmse"] = num(c.loo_rmse);
+    json sig = json::array();
+    for (long g = 0; g < c.signature_condition.size(); ++g) sig.push_back(num(c.signature_condition(g)));
+    e["signature"] = sig;
+    ranking.push_back(e);
+  }
+  j["ranking"] = ranking;
+  j["not_evaluated"] = skipped;
+  json ns = json::array();
+  for (const auto& p : r.not_separable) {
+    json e = {{"a", p.a}, {"b", p.b}, {"cos", num(p.cos)}, {"advice", p.advice}};
+    e["separating_condition"] = p.has_condition ? point(r.factors, p.condition) : json(nullptr);
+    e["separating_condition_in_design"] = p.condition_in_design;
+    e["separation"] = num(p.separation);
+    ns.push_back(e);
+  }
+  j["not_separable"] = ns;
+  j["added"] = r.added ? json(*r.added) : json(nullptr);
+  j["attribution"] = r.attribution;
+  j["alternatives"] = r.alternatives;
+  j["decision"] = r.decision;
+  j["error_before"] = errors_json(r.error_before);
+  j["error_after"] = errors_json(r.error_after);
+  json pc = json::array();
+  for (const auto& c : r.per_condition)
+    pc.push_back({{"condition", point(r.factors, c.x)}, {"n", c.n}, {"mean", num(c.mean)}, {"sd", num(c.sd)},
+                  {"predicted_before", num(c.predicted_before)}, {"residual_before", num(c.residual_before)},
+                  {"loo_residual_before", num(c.loo_residual_before)}, {"predicted_after", num(c.predicted_after)},
+                  {"residual_after", num(c.residual_after)}, {"loo_residual_after", num(c.loo_residual_after)}});
+  j["per_condition"] = pc;
+  j["steps"] = r.steps;
+  j["warnings"] = r.warnings;
+  return j;
+}
+
+}  // namespace granum::trace

@@ -1,0 +1,94 @@
+// The Markdown report: one section per step of the loop, numbers as in trace.json.
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "granum/trace/trace_report.hpp"
+
+namespace granum::trace {
+
+namespace {
+std::string g4(double v) {
+  if (std::isnan(v)) return "–";
+  if (std::isinf(v)) return v > 0 ? "∞" : "−∞";
+  return fmt::format("{:.4g}", v);
+}
+std::string pt(const std::vector<std::string>& f, const Eigen::VectorXd& x) {
+  std::string s;
+  for (std::size_t i = 0; i < f.size(); ++i) s += fmt::format("{}{}={:g}", i ? ", " : "", f[i], x(static_cast<long>(i)));
+  return s;
+}
+}  // namespace
+
+std::string trace_to_markdown(const TraceResult& r, const std::string& title) {
+  std::string m = fmt::format("# {}\n\nResponse `{}`, factors {}; {} observations at {} conditions; α = {:g}.\n\n",
+                              title, r.response, fmt::join(r.factors, ", "), r.n, r.conditions, r.alpha);
+  m += "## 1. Declared model\n\n| term | coefficient (coded) |\n|---|---|\n";
+  for (std::size_t i = 0; i < r.declared_terms.size(); ++i)
+    m += fmt::format("| {} | {} |\n", r.declared_terms[i], g4(r.declared_coefficients[i]));
+  m += "\n## 2. Residual against replicate noise\n\n";
+  if (!r.residual.testable) {
+    m += fmt::format("Not testable: {}.\n\n", r.residual.message);
+  } else {
+    m += fmt::format("Lack of fit F = {} on ({:g}, {:g}) df, p = {} → **{}**. Pure-error sd = {}.\n\n", g4(r.residual.f),
+                     r.residual.df_lack_of_fit, r.residual.df_pure_error, g4(r.residual.p_value),
+                     r.significant ? "significant" : "not significant", g4(r.error_before.pure_error_sd));
+  }
+  m += "| condition | n | mean | sd | predicted | residual | LOO residual |\n|---|---|---|---|---|---|---|\n";
+  for (const auto& c : r.per_condition)
+    m += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", pt(r.factors, c.x), c.n, g4(c.mean), g4(c.sd),
+                     g4(c.predicted_before), g4(c.residual_before), g4(c.loo_residual_before));
+  m += "\n## 3. Trace: candidates\n\n";
+  bool any = false;
+  for (const auto& c : r.candidates) any = any || c.evaluated;
+  if (any) {
+    m += "ΔBIC, ΔAIC = (declared + candidate) − declared (negative favours the candidate). Match = correlation of "
+         "the candidate's signature with the declared residual.\n\n"
+         "| rank | candidate | match | strength | 95 % interval | test | p | ΔBIC | ΔAIC | LOO RMSE |\n"
+         "|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& c : r.candidates) {
+      if (!c.evaluated) continue;
+      m += fmt::format("| {} | {} | {} | {} | [{}{}, {}{}] ({}) | {} | {} | {} | {} | {} |\n", c.rank, c.candidate.name,
+                       g4(c.match), g4(c.strength), c.ci_low_open ? "≤" : "", g4(c.ci_low), c.ci_high_open ? "≥" : "",
+                       g4(c.ci_high), c.ci_method, c.test, g4(c.p_value), g4(c.delta_bic), g4(c.delta_aic), g4(c.loo_rmse));
+    }
+    for (const auto& c : r.candidates)
+      if (c.evaluated && c.candidate.kind == CandidateKind::Transform && std::isfinite(c.candidate.named_value))
+        m += fmt::format("\n{}: the named value {:g} is {} the 95 % interval of the strength.", c.candidate.name,
+                         c.candidate.named_value, c.named_value_in_ci ? "inside" : "outside");
+    m += "\n\n";
+  }
+  for (const auto& c : r.candidates)
+    if (!c.evaluated) m += fmt::format("- {}: {}\n", c.candidate.name, c.status);
+  if (!r.not_separable.empty()) {
+    m += "\n**Not separable on these data** (|cos| of signatures > threshold):\n\n";
+    for (const auto& p : r.not_separable) m += fmt::format("- {} vs {}: cos = {}; {}\n", p.a, p.b, g4(p.cos), p.advice);
+  }
+  m += fmt::format("\n## 4. Decision\n\n{}\n\n", r.decision);
+  m += "## 5. Error before and after (original units)\n\n| | before | after |\n|---|---|---|\n";
+  auto line = [&](const char* name, double b, double a) { m += fmt::format("| {} | {} | {} |\n", name, g4(b), g4(a)); };
+  const auto &b = r.error_before, &a = r.error_after;
+  line("RMSE (in-sample)", b.rmse, a.rmse);
+  line("LOO RMSE (leave one condition out)", b.loo_rmse, a.loo_rmse);
+  line("max abs condition residual", b.max_abs, a.max_abs);
+  line("max abs LOO condition residual", b.loo_max_abs, a.loo_max_abs);
+  line("RMSE / pure-error sd", b.pure_error_relative, a.pure_error_relative);
+  line("PRESS", b.press, a.press);
+  line("predicted R²", b.pred_r2, a.pred_r2);
+  line("R²", b.r2, a.r2);
+  line("lack of fit p", b.lack_of_fit.p_value, a.lack_of_fit.p_value);
+  if (r.added) {
+    m += "\n| condition | measured mean | predicted after | residual before | residual after | LOO residual after |\n"
+         "|---|---|---|---|---|---|\n";
+    for (const auto& c : r.per_condition)
+      m += fmt::format("| {} | {} | {} | {} | {} | {} |\n", pt(r.factors, c.x), g4(c.mean), g4(c.predicted_after),
+                       g4(c.residual_before), g4(c.residual_after), g4(c.loo_residual_after));
+  }
+  if (!r.warnings.empty()) {
+    m += "\n## Warnings\n\n";
+    for (const auto& w : r.warnings) m += "- " + w + "\n";
+  }
+  return m;
+}
+
+}  // namespace granum::trace

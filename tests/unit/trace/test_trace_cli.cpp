@@ -1,0 +1,145 @@
+// The command line and TOML front ends: outputs with their stable keys, and bad input -> exit 2 with a
+// file:line:column message.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include <unistd.h>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "granum/trace/trace_cli.hpp"
+#include "synthetic.hpp"
+
+namespace fs = std::filesystem;
+using granum::trace::run_trace_cli;
+
+namespace {
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / fmt::format("granum_trace_test_{}_{}", name, ::getpid());
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+void write(const fs::path& p, const std::string& s) { std::ofstream(p) << s; }
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+// Synthetic table with a hidden A3 in wide form: 13 runs, columns r1..r3, plus run order.
+void write_wide(const fs::path& p) {
+  const auto d = synth::generate(
+      7, 3, [](double a, double b, int) { return synth::quadratic(a, b) + 0.6 * a * a * a; },
+      [](double m, std::mt19937_64& rng) { return m + 0.5 * synth::gauss(rng); });
+  std::string s = "A,B,run,r1,r2,r3\n";
+  for (int i = 0; i < d.n(); i += 3)
+    s += fmt::format("{},{},{},{},{},{}\n", d.x(i, 0), d.x(i, 1), (*d.run_order)(i), d.y(i), d.y(i + 1), d.y(i + 2));
+  write(p, s);
+}
+struct Captured {
+  int rc;
+  std::string err;
+};
+Captured run(const std::vector<std::string>& args) {
+  std::stringstream err;
+  auto* old = std::cerr.rdbuf(err.rdbuf());
+  std::stringstream out;
+  auto* old_out = std::cout.rdbuf(out.rdbuf());
+  const int rc = run_trace_cli(args);
+  std::cerr.rdbuf(old);
+  std::cout.rdbuf(old_out);
+  return {rc, err.str()};
+}
+}  // namespace
+
+TEST_CASE("trace CLI: wide replicate columns, all outputs, stable keys", "[trace][cli]") {
+  const fs::path d = temp_dir("cli");
+  write_wide(d / "data.csv");
+  const auto c = run({"--data", (d / "data.csv").string(), "--factors", "A,B", "--response", "r1,r2,r3", "--candidates",
+                      "A3,B3,A2B,tan_deg,drift", "--run-order", "run", "--json", (d / "out/trace.json").string(),
+                      "--report", (d / "out/trace.md").string(), "--plot", (d / "out/trace.svg").string()});
+  INFO(c.err);
+  REQUIRE(c.rc == 0);
+  const auto j = nlohmann::json::parse(slurp(d / "out/trace.json"));
+  CHECK(j["n_observations"] == 39);
+  CHECK(j["n_conditions"] == 9);
+  CHECK(j["residual"]["significant"].get<bool>());
+  CHECK(j["residual"]["p_value"].get<double>() < 0.05);
+  REQUIRE(j["ranking"].size() == 5);
+  for (const char* k : {"name", "delta_bic", "p_value", "strength", "strength_ci"}) CHECK(j["ranking"][0].contains(k));
+  CHECK(j["ranking"][0]["name"] == "A3");
+  CHECK(j["ranking"][0]["strength_ci"].size() == 2);
+  CHECK(j["added"] == "A3");
+  for (const char* e : {"error_before", "error_after"})
+    for (const char* k : {"rmse", "loo_rmse", "max_abs", "pure_error_relative", "press", "pred_r2", "lack_of_fit_p"})
+      CHECK(j[e].contains(k));
+  CHECK(j["error_after"]["rmse"].get<double>() < j["error_before"]["rmse"].get<double>());
+  CHECK(j["per_condition"].size() == 9);
+  CHECK(j["not_separable"].is_array());
+  CHECK(slurp(d / "out/trace.md").find("## 5. Error before and after") != std::string::npos);
+  CHECK(slurp(d / "out/trace.svg").find("<svg") != std::string::npos);
+  fs::remove_all(d);
+}
+
+TEST_CASE("trace TOML file gives the same result as the command line", "[trace][cli][toml]") {
+  const fs::path d = temp_dir("toml");
+  write_wide(d / "data.csv");
+  write(d / "t.toml", R"([model]
+data = "data.csv"
+factors = ["A", "B"]
+response = ["r1", "r2", "r3"]
+terms = "quadratic"
+[output]
+json = "t.json"
+report = "t.md"
+[[candidates]]
+name = "A3"
+[[candidates]]
+name = "B3"
+)");
+  REQUIRE(run({(d / "t.toml").string()}).rc == 0);
+  REQUIRE(run({"--data", (d / "data.csv").string(), "--factors", "A,B", "--response", "r1,r2,r3", "--candidates",
+               "A3,B3", "--json", (d / "c.json").string()}).rc == 0);
+  auto a = nlohmann::json::parse(slurp(d / "t.json")), b = nlohmann::json::parse(slurp(d / "c.json"));
+  CHECK(a["ranking"] == b["ranking"]);
+  CHECK(a["error_after"] == b["error_after"]);
+  fs::remove_all(d);
+}
+
+TEST_CASE("trace CLI: bad input is reported with its location and exit status 2", "[trace][cli][errors]") {
+  const fs::path d = temp_dir("bad");
+  write(d / "bad.csv", "A,B,y\n0.15,0.15,1\n0.45,x,2\n");
+  auto c = run({"--data", (d / "bad.csv").string(), "--factors", "A,B", "--response", "y", "--candidates", "A3",
+                "--json", (d / "o.json").string()});
+  CHECK(c.rc == 2);
+  CHECK(c.err.find("bad.csv:3:6: error:") != std::string::npos);
+  c = run({"--data", (d / "bad.csv").string(), "--factors", "A,C", "--response", "y", "--candidates", "A3", "--json", "o"});
+  CHECK(c.rc == 2);
+  CHECK(c.err.find("bad.csv:1:") != std::string::npos);
+  c = run({"--data", (d / "bad.csv").string()});
+  CHECK(c.rc == 2);
+  CHECK(c.err.find("usage") != std::string::npos);
+  write_wide(d / "ok.csv");
+  c = run({"--data", (d / "ok.csv").string(), "--factors", "A,B", "--response", "r1", "--candidates", "A3,Q7",
+           "--json", (d / "o.json").string()});
+  CHECK(c.rc == 2);
+  CHECK(c.err.find("Q7") != std::string::npos);
+  c = run({"--data", (d / "ok.csv").string(), "--factors", "A,B", "--response", "r1", "--candidates", "drift",
+           "--json", (d / "o.json").string()});
+  CHECK(c.rc == 2);
+  write(d / "t.toml", "[model]\ndata = \"ok.csv\"\nfactors = [\"A\", \"B\"]\nresponse = 3\n");
+  c = run({(d / "t.toml").string()});
+  CHECK(c.rc == 2);
+  CHECK(c.err.find("t.toml:4:") != std::string::npos);
+  write(d / "t2.toml", "[model\n");
+  c = run({(d / "t2.toml").string()});
+  CHECK(c.rc == 2);
+  CHECK(c.err.find("t2.toml:1:") != std::string::npos);
+  fs::remove_all(d);
+}
