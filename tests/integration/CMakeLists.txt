@@ -16,3 +16,9 @@ target_compile_definitions(test_integration PRIVATE
   GRANUM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   GRANUM_BINARY_DIR="${CMAKE_BINARY_DIR}")
 catch_discover_tests(test_integration TEST_PREFIX "integration: " PROPERTIES LABELS "integration")
+
+# A contact law built out of tree against the installed Granum, then loaded by a scenario.
+add_test(NAME "integration: out-of-tree plugin built with find_package(Granum) runs a scenario"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree_plugin.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties("integration: out-of-tree plugin built with find_package(Granum) runs a scenario"
+                     PROPERTIES LABELS "integration;install" TIMEOUT 600)

@@ -62,7 +62,7 @@ TEST_CASE("a duplicate (kind, name) is refused naming both libraries", "[loader]
 TEST_CASE("objects keep their library: destroy the runtime first, then the object", "[loader][lifetime]") {
   Owned<Observer> obs;
   {
-    Runtime rt({GRANUM_TEST_PLUGIN_DIR});
+    Runtime rt({fs::path(GRANUM_TEST_PLUGIN_DIR) / "good"});
     REQUIRE(rt.loader().ensure(Kind::observer, "test_counter"));
     ParamTable p;
     p.set("every", 3LL, {});

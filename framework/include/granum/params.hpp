@@ -53,7 +53,12 @@ struct GRANUM_API ParamSpec {
   static ParamSpec table(std::string name, std::string doc, std::vector<ParamSpec> fields);
   static ParamSpec table_list(std::string name, std::string doc, std::vector<ParamSpec> fields);
   ParamSpec& def(ParamValue v) { default_value = std::move(v); return *this; }
+  // Exact overloads: without them def(0.15) would pick def(int) (a standard conversion beats the conversion to
+  // the variant) and def(true) would store an integer.
+  ParamSpec& def(double v) { default_value = static_cast<Real>(v); return *this; }
+  ParamSpec& def(bool v) { default_value = v; return *this; }
   ParamSpec& def(int v) { default_value = static_cast<long long>(v); return *this; }
+  ParamSpec& def(long long v) { default_value = v; return *this; }
   ParamSpec& def(const char* v) { default_value = std::string(v); return *this; }
   ParamSpec& opt() { optional_ = true; return *this; }
   ParamSpec& positive() { min = 0; min_exclusive = true; return *this; }

@@ -85,7 +85,7 @@ TimeStepSpec parse_time_step(const toml::node* node, const SourceLocation& table
 }
 
 void resolve_materials(Scenario& sc, const ParamSchema& material_schema, const ParamSchema& pair_schema,
-                       Diagnostics& diags) {
+                       Diagnostics& diags, bool check_pairs) {
   const auto* mn = sc.merged.get("materials");
   const toml::table* mt = mn ? mn->as_table() : nullptr;
   if (!mt) {
@@ -153,7 +153,9 @@ void resolve_materials(Scenario& sc, const ParamSchema& material_schema, const P
       pr.a = a;
       pr.b = b;
       pr.where = location_of(v, path, &sc.overrides);
-      pr.params = validate_table(*t, pair_schema, path, diags, &sc.overrides);
+      Diagnostics pair_diags;
+      pr.params = validate_table(*t, pair_schema, path, pair_diags, &sc.overrides);
+      if (check_pairs) diags.append(pair_diags);
       for (const auto& s : pair_schema)
         if (pr.params.has(s.name)) sc.interactions.set(a, b, s.name, pr.params.real(s.name));
       sc.pairs.push_back(std::move(pr));

@@ -12,6 +12,6 @@ TimeStepSpec parse_time_step(const toml::node* node, const SourceLocation& table
                              const OverrideMap* ov);
 // Fills sc.materials, sc.pairs and sc.interactions.
 void resolve_materials(Scenario& sc, const ParamSchema& material_schema, const ParamSchema& pair_schema,
-                       Diagnostics& diags);
+                       Diagnostics& diags, bool check_pairs = true);
 
 }  // namespace granum

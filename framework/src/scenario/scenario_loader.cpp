@@ -21,13 +21,15 @@ SourceLocation loc_of(const toml::source_region& r) {
   return {r.path ? *r.path : std::string(), static_cast<int>(r.begin.line), static_cast<int>(r.begin.column)};
 }
 
-void merge_into(toml::table& base, const toml::table& over) {
+// Moves the overlay's nodes into `base` (TOML++ deliberately does not copy source positions with a node, so a
+// copied value would lose its file:line:column; a moved one keeps it).
+void merge_into(toml::table& base, toml::table& over) {
   for (auto&& [k, v] : over) {
     auto* existing = base.get(k.str());
     if (existing && existing->is_table() && v.is_table()) {
       merge_into(*existing->as_table(), *v.as_table());
     } else {
-      base.insert_or_assign(k, v);
+      v.visit([&, key = k](auto&& x) { base.insert_or_assign(key, std::move(x)); });
     }
   }
 }
@@ -420,7 +422,8 @@ Scenario load_scenario(const fs::path& file, const std::vector<Override>& overri
       if (std::none_of(pair_schema.begin(), pair_schema.end(), [&](auto& x) { return x.name == s.name; }))
         pair_schema.push_back(s);
   }
-  resolve_materials(sc, material_schema, pair_schema, diags);
+  // Without a contact model the pair keys cannot be checked; skip them rather than call every key unknown.
+  resolve_materials(sc, material_schema, pair_schema, diags, !sc.contact_models.empty());
 
   // Integrator (default: EDEM's explicit Euler).
   {

@@ -1,0 +1,141 @@
+#pragma once
+// The DEM engine: spheres and rigid multi-sphere bodies, linked-cell grid + Verlet list with skin, a persistent
+// contact list with per-contact history slabs (carried over neighbour rebuilds), batched contact models, walls,
+// a fixed-order force reduction (results bitwise identical for any thread count) and pluggable integrators.
+// framework/src/engine/README.md describes the data flow.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "granum/api/contact_model.hpp"
+#include "granum/api/inserter.hpp"
+#include "granum/api/integrator.hpp"
+#include "granum/api/materials.hpp"
+#include "granum/api/observer.hpp"
+#include "granum/api/sim_view.hpp"
+#include "granum/api/wall.hpp"
+#include "granum/export.hpp"
+#include "granum/owned.hpp"
+
+namespace spdlog { class logger; }
+
+namespace granum {
+
+struct Progress {
+  Real time = 0;          // simulated time, s
+  Real end_time = 0;      // simulated time at which run() stops
+  long long step = 0;
+  double steps_per_s = 0; // wall-clock rate since run() started
+  double eta_s = 0;       // wall-clock seconds left
+  long long n_contacts = 0;
+};
+
+struct SimulationSetup {
+  MaterialTable materials;
+  InteractionTable interactions;
+  // Shape classes. Give `shape` (sphere centres in any frame + radii), `material`, `generator`, `label`,
+  // `fraction`; when `mass` == 0 the engine computes volume, mass, COM and principal inertia from the UNION of the
+  // spheres (granum/geometry/mass_properties.hpp) with the material's density, and recentres `shape` onto the COM
+  // and the principal axes. Entries with mass > 0 are taken as already recentred.
+  std::vector<ShapeLibraryEntry> shapes;
+  Owned<ContactModel> contact;
+  std::vector<Owned<Wall>> walls;
+  std::vector<std::string> wall_names;
+  Owned<Integrator> integrator;  // null = velocity Verlet
+  std::vector<Owned<Observer>> observers;
+  std::vector<std::string> observer_names;
+  std::vector<Owned<Inserter>> inserters;
+  Real dt = 0;                    // fixed step, s (used when dt_rayleigh_fraction == 0)
+  Real dt_rayleigh_fraction = 0;  // > 0: dt = fraction * Rayleigh time of the smallest sphere ("rayleigh:0.30")
+  Real duration = 0;              // simulated time run() advances, s
+  Vec3 gravity = Vec3(0, 0, -9.81);
+  std::uint64_t seed = 0;
+  int threads = 1;                // 0 = OpenMP default
+  Real skin = 0;                  // Verlet skin, m; 0 = 0.2 x smallest sphere diameter
+  Real cell_size = 0;             // linked-cell edge, m; 0 = largest sphere diameter + skin
+  std::filesystem::path output_dir;
+  spdlog::logger* log = nullptr;
+  std::function<void(const Progress&)> progress;  // called about every progress_interval_s of wall clock
+  Real progress_interval_s = 10;
+  Real hertz_reference_speed = 1.0;  // m/s, for the logged Hertz collision-time estimate
+  int contact_chunk = 2048;          // contacts per batch / thread chunk
+};
+
+struct Energies {
+  Real translational = 0;  // sum 1/2 m v^2
+  Real rotational = 0;     // sum 1/2 L . omega
+  Real total() const { return translational + rotational; }
+};
+
+// One touching contact at the last force evaluation (for tests, output and debugging).
+struct ContactRecord {
+  Index i = -1;        // sphere
+  Index j = -1;        // sphere, or -1 for a wall contact
+  Index wall = -1;     // wall index for wall contacts
+  Index feature = -1;  // wall feature (drum part, triangle)
+  Vec3 force = Vec3::Zero();     // on i
+  Vec3 torque_i = Vec3::Zero(), torque_j = Vec3::Zero();
+  Real overlap = 0;
+  Vec3 normal = Vec3::Zero();
+  std::vector<Real> history;
+};
+
+class GRANUM_API Simulation final : public InsertionTarget {
+ public:
+  // Validates the setup (ConfigError): a contact model, materials of the shapes, dt (> 0, <= Rayleigh time), and
+  // calls contact->prepare(). Logs the Rayleigh and Hertz time estimates.
+  explicit Simulation(SimulationSetup setup);
+  ~Simulation() override;
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  // --- InsertionTarget
+  const SimView& view() const override;
+  std::vector<Index> classes_of(const std::string& generator) const override;
+  Index add_body(Index shape, const Vec3& x, const Quat& q, const Vec3& v) override;
+  bool is_free(Index shape, const Vec3& x, const Quat& q) const override;
+
+  // Runs every inserter once, then settles (steps, time advancing) until the kinetic energy per body is below the
+  // largest Inserter::settle_energy_per_body() or max_settle_time() has passed.
+  void insert_initial();
+  // One time step (inserters that are active() insert first).
+  void step();
+  void steps(long long n);
+  // Advances `duration` of simulated time from now, calling observers (on_start, every N steps, on_finish) and the
+  // progress callback. Throws SimulationError on non-finite state.
+  void run();
+  // Observer results keyed "<observer name>.<key>".
+  std::map<std::string, Real> results() const;
+  // Failure messages of observers ("<name>: message"); empty = all checks passed.
+  std::vector<std::string> failures() const;
+
+  // --- state
+  const ParticleState& state() const;
+  // Sets a body's velocity and angular velocity (world); for tests and inserters.
+  void set_body_velocity(Index body, const Vec3& v, const Vec3& omega);
+  Real time() const;
+  long long step_count() const;
+  Real dt() const;
+  Real rayleigh_time() const;  // of the smallest sphere
+  Real skin() const;
+  Energies energies() const;
+  long long n_contacts() const;       // touching sphere-sphere contacts at the last force evaluation
+  long long n_wall_contacts() const;  // touching sphere-wall contacts
+  long long n_neighbour_pairs() const;
+  long long n_rebuilds() const;
+  const std::vector<int>& contact_count() const;  // per sphere
+  std::vector<ContactRecord> contacts() const;
+  const std::vector<ShapeLibraryEntry>& shapes() const;
+  const MaterialTable& materials() const;
+  const std::vector<const Wall*>& walls() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> p_;
+};
+
+}  // namespace granum

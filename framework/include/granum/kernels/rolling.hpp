@@ -1,0 +1,134 @@
+#pragma once
+// Rolling resistance laws (PHYSICS.md §2).
+//
+// rolling/cdt, semantics "edem" (EDEM standard / type A): tau_i = -mu_r |F_n| R_i w_i/|w_i| with w_i the spin of
+//   i's OWN body and R_i = ContactIn::arm_i (contact point -> body COM, lever "com") or the sphere radius (lever
+//   "radius"); tau_j likewise with w_j, R_j (not for walls). F_n is the total normal force (incl. damping).
+// rolling/cdt, semantics "liggghts" (rolling_model_cdt.h): w_r = w_i - w_j with its normal (torsion) part removed,
+//   M = mu_r F_el R* w_r/|w_r| (elastic normal force only), tau_i = -M, tau_j = +M. Gives about half EDEM's torque
+//   between equal spheres (R* = R/2).
+// rolling/epsd (EDEM type C, LIGGGHTS rolling_model_epsd.h): history M (3 doubles, projected into the tangent
+//   plane each step), M += k_r w_r dt with k_r = 2.25 k_n mu_r^2 R*^2 (k_n = F_el/delta, the secant normal stiffness),
+//   capped at mu_r R* |F_n| (no damping when capped); otherwise plus the damping eta_r 2 sqrt(I_r k_r) w_r with
+//   I_r = 1.4 m* r_i r_j (= LIGGGHTS' 1.4 (m_i r_i^2 m_j r_j^2)/(m_i r_i^2 + m_j r_j^2) for equal spheres) and 1.4 m r_i^2
+//   on walls. tau_i = -M_tot, tau_j = +M_tot.
+// rolling/none: nothing.
+#include "granum/api/contact_model.hpp"
+#include "granum/kernels/mixing.hpp"
+
+namespace granum::kernels {
+
+struct RollingNone {
+  static constexpr ContactSlot kSlot = ContactSlot::rolling;
+  static constexpr int kHistory = 0;
+  static constexpr const char* kName = "rolling/none";
+  struct Pair {};
+  static ParamSchema options() { return {}; }
+  static ParamSchema pair_params() { return {}; }
+  Pair mix(const MaterialTable&, const InteractionTable&, Index, Index) const { return {}; }
+  inline void eval(const ContactIn&, ContactOut&, Real*, const Pair&, const StepContext&) const {}
+};
+
+struct RollingCdt {
+  static constexpr ContactSlot kSlot = ContactSlot::rolling;
+  static constexpr int kHistory = 0;
+  static constexpr const char* kName = "rolling/cdt";
+
+  bool lever_radius = false;     // lever "radius" instead of "com"
+  bool liggghts = false;         // semantics "liggghts" instead of "edem"
+
+  struct Pair {
+    Real mu_r = 0;
+  };
+
+  static ParamSchema options() {
+    return {ParamSpec::string("lever", "Rolling lever arm R_i: distance contact point -> body COM (EDEM) or sphere radius")
+                .one_of({"com", "radius"})
+                .def("com"),
+            ParamSpec::string("semantics", "edem: own spin, lever R_i, total F_n; liggghts: relative spin, R*, elastic F_n")
+                .one_of({"edem", "liggghts"})
+                .def("edem")};
+  }
+  static ParamSchema pair_params() { return {rolling_friction_spec()}; }
+
+  Pair mix(const MaterialTable& m, const InteractionTable& t, Index a, Index b) const {
+    return Pair{checked_pair(m, t, a, b, rolling_friction_spec())};
+  }
+
+  inline void eval(const ContactIn& c, ContactOut& o, Real*, const Pair& p, const StepContext&) const {
+    if (p.mu_r == 0) return;
+    if (!liggghts) {
+      const Real f = p.mu_r * std::abs(o.fn);
+      const Real wi2 = c.omega_i.squaredNorm();
+      if (wi2 > 0) o.torque_i -= (f * (lever_radius ? c.r_i : c.arm_i) / std::sqrt(wi2)) * c.omega_i;
+      if (!c.wall) {
+        const Real wj2 = c.omega_j.squaredNorm();
+        if (wj2 > 0) o.torque_j -= (f * (lever_radius ? c.r_j : c.arm_j) / std::sqrt(wj2)) * c.omega_j;
+      }
+    } else {
+      Vec3 wr = c.omega_i - c.omega_j;
+      wr -= wr.dot(c.n) * c.n;
+      const Real w2 = wr.squaredNorm();
+      if (w2 > 0) {
+        const Vec3 m = (p.mu_r * o.fn_elastic * c.r_eff / std::sqrt(w2)) * wr;
+        o.torque_i -= m;
+        o.torque_j += m;
+      }
+    }
+  }
+};
+
+struct RollingEpsd {
+  static constexpr ContactSlot kSlot = ContactSlot::rolling;
+  static constexpr int kHistory = 3;
+  static constexpr const char* kName = "rolling/epsd";
+
+  Real eta = 0.3;  // viscous damping coefficient eta_r
+
+  struct Pair {
+    Real mu_r = 0;
+  };
+
+  static ParamSchema options() {
+    return {ParamSpec::real("rolling_damping", "", "EPSD viscous damping coefficient eta_r (0 = none, as epsd2)")
+                .non_negative()
+                .def(ParamValue(Real(0.3)))};
+  }
+  static ParamSchema pair_params() { return {rolling_friction_spec()}; }
+
+  Pair mix(const MaterialTable& m, const InteractionTable& t, Index a, Index b) const {
+    return Pair{checked_pair(m, t, a, b, rolling_friction_spec())};
+  }
+
+  inline void eval(const ContactIn& c, ContactOut& o, Real* h, const Pair& p, const StepContext& ctx) const {
+    Vec3 mk(h[0], h[1], h[2]);
+    if (p.mu_r == 0) {
+      h[0] = h[1] = h[2] = 0;
+      return;
+    }
+    const Vec3& n = c.n;
+    Vec3 wr = c.omega_i - c.omega_j;
+    wr -= wr.dot(n) * n;
+    mk -= mk.dot(n) * n;
+    const Real kn = o.fn_elastic / c.overlap;
+    const Real kr = 2.25 * kn * p.mu_r * p.mu_r * c.r_eff * c.r_eff;
+    mk += (kr * ctx.dt) * wr;
+    const Real mmax = p.mu_r * c.r_eff * std::abs(o.fn);
+    Vec3 mtot;
+    const Real m2 = mk.squaredNorm();
+    if (m2 > mmax * mmax) {
+      mk *= mmax / std::sqrt(m2);
+      mtot = mk;
+    } else {
+      const Real ir = c.wall ? 1.4 * c.m_eff * c.r_i * c.r_i : 1.4 * c.m_eff * c.r_i * c.r_j;
+      mtot = mk + (eta * 2.0 * std::sqrt(ir * kr)) * wr;
+    }
+    h[0] = mk.x();
+    h[1] = mk.y();
+    h[2] = mk.z();
+    o.torque_i -= mtot;
+    o.torque_j += mtot;
+  }
+};
+
+}  // namespace granum::kernels

@@ -1,0 +1,920 @@
+// The DEM engine core. See README.md in this folder for the data flow of one step.
+#include "granum/engine/simulation.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <unordered_map>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "granum/diagnostics.hpp"
+#include "granum/engine/integrators.hpp"
+#include "granum/engine/time_step.hpp"
+#include "granum/geometry/mass_properties.hpp"
+#include "granum/kernels/mixing.hpp"
+
+namespace granum {
+
+namespace {
+
+struct Scratch {
+  std::vector<ContactIn> in;
+  std::vector<ContactOut> out;
+  std::vector<Real> hist;
+  std::vector<Index> slot;
+};
+
+inline int thread_id() {
+#ifdef _OPENMP
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
+
+// Sets the OpenMP team size for regions opened by plugins called from here (integrators), restoring it after.
+struct ThreadGuard {
+  int previous = 1;
+  explicit ThreadGuard(int n) {
+#ifdef _OPENMP
+    previous = omp_get_max_threads();
+    omp_set_num_threads(n);
+#else
+    (void)n;
+#endif
+  }
+  ~ThreadGuard() {
+#ifdef _OPENMP
+    omp_set_num_threads(previous);
+#endif
+  }
+  ThreadGuard(const ThreadGuard&) = delete;
+  ThreadGuard& operator=(const ThreadGuard&) = delete;
+};
+
+inline bool key_less(Index a0, Index a1, Index b0, Index b1) { return a0 < b0 || (a0 == b0 && a1 < b1); }
+
+}  // namespace
+
+struct Simulation::Impl {
+  SimulationSetup s;
+  ParticleState st;
+  std::vector<const Wall*> wall_ptrs;
+  std::vector<std::vector<Index>> wall_part_mat;
+  mutable SimView view;
+  Real dt = 0, t_rayleigh = std::numeric_limits<Real>::infinity(), skin = 0, cell = 0, r_max = 0;
+  Real time = 0;
+  long long step = 0;
+  int threads = 1;
+  int H = 0;
+  int chunk = 2048;
+  Index nm = 0;
+  bool second_order = true;
+
+  // per sphere
+  std::vector<Vec3> sF, sT, x_build;
+  std::vector<int> ccount;
+  // contact slots: [0, P) sphere pairs sorted by (i, j); [P, P + W) wall candidates, grouped by wall, each group
+  // sorted by (sphere, feature)
+  std::vector<Index> pi, pj;
+  std::vector<WallCandidate> wc;
+  std::vector<std::size_t> wall_begin;  // size walls + 1, offsets into wc
+  std::vector<WallContactGeom> wg;
+  std::vector<Real> hist;
+  std::vector<Vec3> oF, oTi, oTj;
+  std::vector<std::uint8_t> touch;
+  std::vector<Index> csr_start, csr_e;  // csr_e: slot * 2 + role (0: sphere is i, 1: sphere is j)
+  std::vector<Real> wall_travel;
+  bool need_rebuild = true;
+  bool forces_valid = false;
+  long long n_rebuilds = 0, n_pp = 0, n_pw = 0;
+  std::vector<Scratch> scratch;
+  // linked cells
+  std::vector<Index> cell_start, cell_items, sphere_cell;
+  std::vector<std::vector<std::pair<Index, Index>>> block_pairs;
+  // insertion hash
+  std::unordered_map<std::uint64_t, std::vector<Index>> ins_hash;
+  long long ins_hash_step = -1;
+  std::size_t ins_hash_n = 0;
+  Real ins_cell = 1;
+  std::mt19937_64 rng;
+
+  std::size_t P() const { return pi.size(); }
+  // Threads for a loop of `work` items: small loops run serially (a team costs more than they do).
+  int nt(std::size_t work) const { return work >= static_cast<std::size_t>(chunk) ? threads : 1; }
+  std::size_t nslots() const { return pi.size() + wc.size(); }
+
+  void prepare_shapes();
+  void compute_time_step();
+  void update_spheres();
+  void compute_forces(Real t_force);
+  bool check_rebuild();
+  void rebuild();
+  void process_chunk(std::size_t begin, std::size_t end, Scratch& sc, const StepContext& ctx);
+  void fill_view() const;
+  std::uint64_t hash_key(const Vec3& x) const {
+    const auto q = [&](Real v) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / ins_cell)) + (1 << 20)) & 0x1FFFFF; };
+    return (q(x.x()) << 42) | (q(x.y()) << 21) | q(x.z());
+  }
+  void refresh_ins_hash();
+};
+
+// ------------------------------------------------------------------------------------------------ setup
+
+void Simulation::Impl::prepare_shapes() {
+  for (std::size_t k = 0; k < s.shapes.size(); ++k) {
+    ShapeLibraryEntry& e = s.shapes[k];
+    const std::string where = "shapes[" + std::to_string(k) + "]";
+    if (e.material < 0 || e.material >= s.materials.size())
+      throw ConfigError(SourceLocation{}, where + ".material", "shape class has no valid material");
+    if (e.shape.radii.empty() || e.shape.radii.size() != e.shape.offsets.size())
+      throw ConfigError(SourceLocation{}, where, "shape class needs as many sphere centres as radii (>= 1)");
+    for (Real r : e.shape.radii)
+      if (!(r > 0)) throw ConfigError(SourceLocation{}, where, "sphere radius must be positive");
+    if (e.mass > 0) continue;
+    const Real rho = s.materials[e.material].density;
+    if (e.shape.radii.size() == 1) {  // exact
+      const Real r = e.shape.radii[0];
+      e.volume = 4.0 / 3.0 * kPi * r * r * r;
+      e.mass = rho * e.volume;
+      e.inertia = Vec3::Constant(0.4 * e.mass * r * r);
+      e.shape.offsets[0] = Vec3::Zero();
+      continue;
+    }
+    const MassProperties mp = union_mass_properties(e.shape.offsets, e.shape.radii, rho);
+    e.volume = mp.volume;
+    e.mass = mp.mass;
+    e.inertia = mp.principal_moments;
+    for (auto& o : e.shape.offsets) o = mp.principal_axes.transpose() * (o - mp.com);
+  }
+}
+
+void Simulation::Impl::compute_time_step() {
+  Real rmin = std::numeric_limits<Real>::infinity();
+  Index mat_min = -1;
+  for (const auto& e : s.shapes) {
+    const Material& m = s.materials[e.material];
+    for (Real r : e.shape.radii) {
+      r_max = std::max(r_max, r);
+      const Real tr = ::granum::rayleigh_time(r, m.density, m.shear_modulus, m.poisson_ratio);
+      if (tr < t_rayleigh) {
+        t_rayleigh = tr;
+        rmin = r;
+        mat_min = e.material;
+      }
+    }
+  }
+  if (s.dt_rayleigh_fraction > 0) {
+    if (!std::isfinite(t_rayleigh))
+      throw ConfigError(SourceLocation{}, "time_step", "a Rayleigh time step needs at least one shape class");
+    dt = s.dt_rayleigh_fraction * t_rayleigh;
+  } else {
+    dt = s.dt;
+  }
+  if (!(dt > 0) || !std::isfinite(dt)) throw ConfigError(SourceLocation{}, "time_step", "time step must be positive");
+  if (dt > t_rayleigh)
+    throw ConfigError(SourceLocation{}, "time_step",
+                      fmt::format("time step {:.4g} s exceeds the Rayleigh time {:.4g} s of the smallest sphere "
+                                  "(r = {:.4g} m, material '{}'); use at most ~0.4 of it",
+                                  dt, t_rayleigh, rmin, s.materials[mat_min].name));
+  if (s.log && mat_min >= 0) {
+    const Material& m = s.materials[mat_min];
+    const Real e_star = m.youngs_modulus() / (2.0 * (1.0 - m.poisson_ratio * m.poisson_ratio));
+    const Real mass = m.density * 4.0 / 3.0 * kPi * rmin * rmin * rmin;
+    const Real v = s.hertz_reference_speed;
+    const Real tc = hertz_collision_time(0.5 * mass, 0.5 * rmin, e_star, v);
+    s.log->info("time step {:.4g} s = {:.1f} % of the Rayleigh time {:.4g} s (smallest sphere r = {:.4g} m, {}); "
+                "Hertz collision time of two such spheres at {:.3g} m/s: {:.4g} s ({:.0f} steps)",
+                dt, 100.0 * dt / t_rayleigh, t_rayleigh, rmin, m.name, v, tc, tc / dt);
+  }
+}
+
+// ------------------------------------------------------------------------------------------------ state
+
+void Simulation::Impl::update_spheres() {
+  auto& b = st.bodies;
+  auto& sp = st.spheres;
+  const std::size_t nb = b.size();
+#pragma omp parallel for schedule(static) num_threads(nt(nb))
+  for (std::size_t k = 0; k < nb; ++k) {
+    const Index f = b.first_sphere[k], n = b.n_spheres[k];
+    if (n == 1 && sp.offset[static_cast<std::size_t>(f)].isZero(0)) {
+      sp.x[static_cast<std::size_t>(f)] = b.x[k];
+      continue;
+    }
+    const Mat3 R = b.q[k].toRotationMatrix();
+    for (Index i = f; i < f + n; ++i) sp.x[static_cast<std::size_t>(i)] = b.x[k] + R * sp.offset[static_cast<std::size_t>(i)];
+  }
+}
+
+// ------------------------------------------------------------------------------------------------ neighbours
+
+bool Simulation::Impl::check_rebuild() {
+  if (need_rebuild) return true;
+  const auto& x = st.spheres.x;
+  const std::size_t n = x.size();
+  Real m2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : m2) num_threads(nt(n))
+  for (std::size_t i = 0; i < n; ++i) m2 = std::max(m2, (x[i] - x_build[i]).squaredNorm());
+  const Real d = std::sqrt(m2);
+  Real wt = 0;
+  for (std::size_t w = 0; w < wall_ptrs.size(); ++w) {
+    wall_travel[w] += wall_ptrs[w]->surface_speed_bound() * dt;
+    wt = std::max(wt, wall_travel[w]);
+  }
+  return 2.0 * d > skin || d + wt > skin;
+}
+
+void Simulation::Impl::rebuild() {
+  const auto& sp = st.spheres;
+  const std::size_t n = sp.size();
+  std::vector<Index> npi, npj;
+  if (n > 1) {
+    Vec3 lo = sp.x[0], hi = sp.x[0];
+    for (std::size_t i = 1; i < n; ++i) {
+      lo = lo.cwiseMin(sp.x[i]);
+      hi = hi.cwiseMax(sp.x[i]);
+    }
+    Real c = cell;
+    int dims[3];
+    for (;;) {
+      std::size_t total = 1;
+      for (int k = 0; k < 3; ++k) {
+        dims[k] = static_cast<int>((hi[k] - lo[k]) / c) + 1;
+        total *= static_cast<std::size_t>(dims[k]);
+      }
+      if (total <= 8 * n + 64) break;
+      c *= 1.25;
+    }
+    const std::size_t nc = static_cast<std::size_t>(dims[0]) * dims[1] * dims[2];
+    sphere_cell.resize(n);
+    cell_start.assign(nc + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      int ix[3];
+      for (int k = 0; k < 3; ++k) ix[k] = std::min(dims[k] - 1, static_cast<int>((sp.x[i][k] - lo[k]) / c));
+      const Index cid = static_cast<Index>((static_cast<std::size_t>(ix[0]) * dims[1] + ix[1]) * dims[2] + ix[2]);
+      sphere_cell[i] = cid;
+      ++cell_start[static_cast<std::size_t>(cid) + 1];
+    }
+    for (std::size_t k = 0; k < nc; ++k) cell_start[k + 1] += cell_start[k];
+    cell_items.resize(n);
+    {
+      std::vector<Index> fill(cell_start.begin(), cell_start.end() - 1);
+      for (std::size_t i = 0; i < n; ++i) cell_items[static_cast<std::size_t>(fill[static_cast<std::size_t>(sphere_cell[i])]++)] = static_cast<Index>(i);
+    }
+    // pairs, found from the lower sphere index, in blocks of consecutive i (deterministic concatenation)
+    const std::size_t nblocks = std::max<std::size_t>(1, std::min<std::size_t>(n / 256 + 1, 64 * static_cast<std::size_t>(threads)));
+    block_pairs.resize(nblocks);
+    const std::size_t per = (n + nblocks - 1) / nblocks;
+#pragma omp parallel for schedule(dynamic) num_threads(nt(n))
+    for (std::size_t bk = 0; bk < nblocks; ++bk) {
+      auto& out = block_pairs[bk];
+      out.clear();
+      std::vector<Index> js;
+      const std::size_t i0 = bk * per, i1 = std::min(n, i0 + per);
+      for (std::size_t i = i0; i < i1; ++i) {
+        const Index cid = sphere_cell[i];
+        const int cz = cid % dims[2], cy = (cid / dims[2]) % dims[1], cx = cid / (dims[2] * dims[1]);
+        const Vec3 xi = sp.x[i];
+        const Real ri = sp.radius[i];
+        const Index bi = sp.body[i];
+        js.clear();
+        for (int ax = std::max(cx - 1, 0); ax <= std::min(cx + 1, dims[0] - 1); ++ax)
+          for (int ay = std::max(cy - 1, 0); ay <= std::min(cy + 1, dims[1] - 1); ++ay)
+            for (int az = std::max(cz - 1, 0); az <= std::min(cz + 1, dims[2] - 1); ++az) {
+              const std::size_t cc = (static_cast<std::size_t>(ax) * dims[1] + ay) * dims[2] + az;
+              for (Index q = cell_start[cc]; q < cell_start[cc + 1]; ++q) {
+                const Index j = cell_items[static_cast<std::size_t>(q)];
+                if (j <= static_cast<Index>(i) || sp.body[static_cast<std::size_t>(j)] == bi) continue;
+                const Real cut = ri + sp.radius[static_cast<std::size_t>(j)] + skin;
+                if ((sp.x[static_cast<std::size_t>(j)] - xi).squaredNorm() < cut * cut) js.push_back(j);
+              }
+            }
+        std::sort(js.begin(), js.end());
+        for (Index j : js) out.emplace_back(static_cast<Index>(i), j);
+      }
+    }
+    std::size_t total = 0;
+    for (auto& b : block_pairs) total += b.size();
+    npi.reserve(total);
+    npj.reserve(total);
+    for (auto& b : block_pairs)
+      for (auto& pr : b) {
+        npi.push_back(pr.first);
+        npj.push_back(pr.second);
+      }
+  }
+  // wall candidates
+  std::vector<WallCandidate> nwc;
+  std::vector<std::size_t> nwb(wall_ptrs.size() + 1, 0);
+  std::vector<WallCandidate> tmp;
+  for (std::size_t w = 0; w < wall_ptrs.size(); ++w) {
+    tmp.clear();
+    wall_ptrs[w]->find_candidates(sp, skin, tmp);
+    std::sort(tmp.begin(), tmp.end(), [](const WallCandidate& a, const WallCandidate& b) {
+      return key_less(a.sphere, a.feature, b.sphere, b.feature);
+    });
+    tmp.erase(std::unique(tmp.begin(), tmp.end(),
+                          [](const WallCandidate& a, const WallCandidate& b) {
+                            return a.sphere == b.sphere && a.feature == b.feature;
+                          }),
+              tmp.end());
+    nwc.insert(nwc.end(), tmp.begin(), tmp.end());
+    nwb[w + 1] = nwc.size();
+  }
+  // carry history over by merging sorted keys
+  const std::size_t NP = npi.size(), NS = NP + nwc.size();
+  std::vector<Real> nh(NS * static_cast<std::size_t>(H), 0.0);
+  if (H > 0) {
+    const std::size_t h = static_cast<std::size_t>(H);
+    std::size_t a = 0;
+    for (std::size_t k = 0; k < NP; ++k) {
+      while (a < pi.size() && key_less(pi[a], pj[a], npi[k], npj[k])) ++a;
+      if (a < pi.size() && pi[a] == npi[k] && pj[a] == npj[k])
+        std::copy_n(hist.begin() + static_cast<std::ptrdiff_t>(a * h), h, nh.begin() + static_cast<std::ptrdiff_t>(k * h));
+    }
+    if (!wall_begin.empty()) {
+      for (std::size_t w = 0; w < wall_ptrs.size(); ++w) {
+        std::size_t o = wall_begin[w];
+        const std::size_t oe = wall_begin[w + 1];
+        for (std::size_t k = nwb[w]; k < nwb[w + 1]; ++k) {
+          while (o < oe && key_less(wc[o].sphere, wc[o].feature, nwc[k].sphere, nwc[k].feature)) ++o;
+          if (o < oe && wc[o].sphere == nwc[k].sphere && wc[o].feature == nwc[k].feature)
+            std::copy_n(hist.begin() + static_cast<std::ptrdiff_t>((P() + o) * h), h,
+                        nh.begin() + static_cast<std::ptrdiff_t>((NP + k) * h));
+        }
+      }
+    }
+  }
+  pi.swap(npi);
+  pj.swap(npj);
+  wc.swap(nwc);
+  wall_begin.swap(nwb);
+  hist.swap(nh);
+  oF.resize(NS);
+  oTi.resize(NS);
+  oTj.resize(NS);
+  touch.assign(NS, 0);
+  wg.resize(wc.size());
+  // per-sphere CSR lists of (slot, role), in slot order
+  csr_start.assign(n + 1, 0);
+  for (std::size_t k = 0; k < NP; ++k) {
+    ++csr_start[static_cast<std::size_t>(pi[k]) + 1];
+    ++csr_start[static_cast<std::size_t>(pj[k]) + 1];
+  }
+  for (const auto& c : wc) ++csr_start[static_cast<std::size_t>(c.sphere) + 1];
+  for (std::size_t i = 0; i < n; ++i) csr_start[i + 1] += csr_start[i];
+  csr_e.resize(static_cast<std::size_t>(csr_start[n]));
+  {
+    std::vector<Index> fill(csr_start.begin(), csr_start.end() - 1);
+    // slots in increasing order: pairs then walls, so each sphere's list is in slot order
+    for (std::size_t k = 0; k < NP; ++k) {
+      csr_e[static_cast<std::size_t>(fill[static_cast<std::size_t>(pi[k])]++)] = static_cast<Index>(2 * k);
+      csr_e[static_cast<std::size_t>(fill[static_cast<std::size_t>(pj[k])]++)] = static_cast<Index>(2 * k + 1);
+    }
+    for (std::size_t k = 0; k < wc.size(); ++k)
+      csr_e[static_cast<std::size_t>(fill[static_cast<std::size_t>(wc[k].sphere)]++)] = static_cast<Index>(2 * (NP + k));
+  }
+  x_build = sp.x;
+  std::fill(wall_travel.begin(), wall_travel.end(), 0.0);
+  need_rebuild = false;
+  ++n_rebuilds;
+}
+
+// ------------------------------------------------------------------------------------------------ forces
+
+void Simulation::Impl::process_chunk(std::size_t begin, std::size_t end, Scratch& sc, const StepContext& ctx) {
+  const auto& sp = st.spheres;
+  const auto& b = st.bodies;
+  const std::size_t np = P();
+  const std::size_t h = static_cast<std::size_t>(H);
+  std::size_t n = 0;
+  for (std::size_t k = begin; k < end; ++k) {
+    ContactIn& c = sc.in[n];
+    if (k < np) {
+      const std::size_t i = static_cast<std::size_t>(pi[k]), j = static_cast<std::size_t>(pj[k]);
+      const Vec3 d = sp.x[i] - sp.x[j];
+      const Real ri = sp.radius[i], rj = sp.radius[j];
+      const Real rs = ri + rj;
+      const Real d2 = d.squaredNorm();
+      if (d2 >= rs * rs || d2 == 0) {
+        touch[k] = 0;
+        if (h) std::fill_n(hist.begin() + static_cast<std::ptrdiff_t>(k * h), h, 0.0);
+        continue;
+      }
+      const Real dist = std::sqrt(d2);
+      c.n = d / dist;
+      c.overlap = rs - dist;
+      const std::size_t bi = static_cast<std::size_t>(sp.body[i]), bj = static_cast<std::size_t>(sp.body[j]);
+      const Vec3 pci = sp.x[i] - (ri - 0.5 * c.overlap) * c.n - b.x[bi];
+      const Vec3 pcj = sp.x[j] + (rj - 0.5 * c.overlap) * c.n - b.x[bj];
+      c.v_rel = (b.v[bi] + b.omega[bi].cross(pci)) - (b.v[bj] + b.omega[bj].cross(pcj));
+      c.omega_i = b.omega[bi];
+      c.omega_j = b.omega[bj];
+      c.r_i = ri;
+      c.r_j = rj;
+      c.r_eff = ri * rj / rs;
+      c.m_eff = b.mass[bi] * b.mass[bj] / (b.mass[bi] + b.mass[bj]);
+      c.arm_i = pci.norm();
+      c.arm_j = pcj.norm();
+      c.pair = sp.material[i] * nm + sp.material[j];
+      c.wall = false;
+    } else {
+      const std::size_t w = k - np;
+      const WallContactGeom& g = wg[w];
+      if (!g.touching) {
+        touch[k] = 0;
+        if (h) std::fill_n(hist.begin() + static_cast<std::ptrdiff_t>(k * h), h, 0.0);
+        continue;
+      }
+      const std::size_t i = static_cast<std::size_t>(wc[w].sphere);
+      const std::size_t bi = static_cast<std::size_t>(sp.body[i]);
+      const Real ri = sp.radius[i];
+      c.n = g.n;
+      c.overlap = g.overlap;
+      const Vec3 pci = sp.x[i] - (ri - 0.5 * g.overlap) * g.n - b.x[bi];
+      c.v_rel = b.v[bi] + b.omega[bi].cross(pci) - g.wall_velocity;
+      c.omega_i = b.omega[bi];
+      c.omega_j.setZero();
+      c.r_i = ri;
+      c.r_j = 0;
+      c.r_eff = ri;
+      c.m_eff = b.mass[bi];
+      c.arm_i = pci.norm();
+      c.arm_j = 0;
+      // wall index: find the group of slot w (few walls: linear scan)
+      std::size_t wi = 0;
+      while (w >= wall_begin[wi + 1]) ++wi;
+      c.pair = sp.material[i] * nm + wall_part_mat[wi][static_cast<std::size_t>(g.part)];
+      c.wall = true;
+    }
+    sc.slot[n] = static_cast<Index>(k);
+    if (h) std::copy_n(hist.begin() + static_cast<std::ptrdiff_t>(k * h), h, sc.hist.begin() + static_cast<std::ptrdiff_t>(n * h));
+    ++n;
+  }
+  if (n == 0) return;
+  for (std::size_t q = 0; q < n; ++q) {
+    ContactOut& o = sc.out[q];
+    o.force.setZero();
+    o.torque_i.setZero();
+    o.torque_j.setZero();
+    o.fn = 0;
+    o.fn_elastic = 0;
+  }
+  ContactBatch batch;
+  batch.in = std::span<const ContactIn>(sc.in.data(), n);
+  batch.out = std::span<ContactOut>(sc.out.data(), n);
+  batch.history = h ? sc.hist.data() : nullptr;
+  batch.history_stride = H;
+  batch.history_offset = 0;
+  s.contact->compute(batch, ctx);
+  for (std::size_t q = 0; q < n; ++q) {
+    const std::size_t k = static_cast<std::size_t>(sc.slot[q]);
+    oF[k] = sc.out[q].force;
+    oTi[k] = sc.out[q].torque_i;
+    oTj[k] = sc.out[q].torque_j;
+    touch[k] = 1;
+    if (h) std::copy_n(sc.hist.begin() + static_cast<std::ptrdiff_t>(q * h), h, hist.begin() + static_cast<std::ptrdiff_t>(k * h));
+  }
+}
+
+void Simulation::Impl::compute_forces(Real t_force) {
+  for (auto& w : s.walls) w->set_time(t_force);
+  if (check_rebuild()) rebuild();
+  auto& sp = st.spheres;
+  auto& b = st.bodies;
+  // exact wall geometry, in pieces cut at sphere boundaries
+  for (std::size_t w = 0; w < wall_ptrs.size(); ++w) {
+    const std::size_t wb = wall_begin[w], we = wall_begin[w + 1];
+    if (we == wb) continue;
+    const std::size_t pieces = std::max<std::size_t>(1, std::min<std::size_t>(static_cast<std::size_t>(threads) * 4, (we - wb) / 512 + 1));
+    std::vector<std::size_t> cut(pieces + 1);
+    cut[0] = wb;
+    cut[pieces] = we;
+    for (std::size_t q = 1; q < pieces; ++q) {
+      std::size_t c = wb + (we - wb) * q / pieces;
+      c = std::max(c, cut[q - 1]);
+      while (c < we && c > wb && wc[c].sphere == wc[c - 1].sphere) ++c;
+      cut[q] = c;
+    }
+    const Wall* wall = wall_ptrs[w];
+#pragma omp parallel for schedule(static) num_threads(nt(we - wb))
+    for (std::size_t q = 0; q < pieces; ++q) {
+      if (cut[q + 1] > cut[q])
+        wall->evaluate(sp, std::span<const WallCandidate>(wc.data() + cut[q], cut[q + 1] - cut[q]),
+                       std::span<WallContactGeom>(wg.data() + cut[q], cut[q + 1] - cut[q]));
+    }
+  }
+  // contacts in chunks
+  const StepContext ctx{dt, t_force, step};
+  const std::size_t ns = nslots();
+  const std::size_t cs = static_cast<std::size_t>(chunk);
+  const std::size_t nchunks = (ns + cs - 1) / cs;
+#pragma omp parallel for schedule(dynamic) num_threads(nchunks > 1 ? threads : 1)
+  for (std::size_t c = 0; c < nchunks; ++c) process_chunk(c * cs, std::min(ns, (c + 1) * cs), scratch[static_cast<std::size_t>(thread_id())], ctx);
+  // fixed-order reduction: spheres, then bodies
+  const std::size_t n = sp.size();
+  const std::size_t np = P();
+  long long cpp = 0, cpw = 0;
+#pragma omp parallel for schedule(static) num_threads(nt(n)) reduction(+ : cpp, cpw)
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec3 F = Vec3::Zero(), T = Vec3::Zero();
+    int cnt = 0;
+    for (Index q = csr_start[i]; q < csr_start[i + 1]; ++q) {
+      const Index e = csr_e[static_cast<std::size_t>(q)];
+      const std::size_t k = static_cast<std::size_t>(e >> 1);
+      if (!touch[k]) continue;
+      ++cnt;
+      if ((e & 1) == 0) {
+        F += oF[k];
+        T += oTi[k];
+        if (k < np) ++cpp; else ++cpw;
+      } else {
+        F -= oF[k];
+        T += oTj[k];
+      }
+    }
+    sF[i] = F;
+    sT[i] = T;
+    ccount[i] = cnt;
+  }
+  n_pp = cpp;
+  n_pw = cpw;
+  const std::size_t nb = b.size();
+  const Vec3 g = s.gravity;
+#pragma omp parallel for schedule(static) num_threads(nt(nb))
+  for (std::size_t k = 0; k < nb; ++k) {
+    const std::size_t f = static_cast<std::size_t>(b.first_sphere[k]), e = f + static_cast<std::size_t>(b.n_spheres[k]);
+    Vec3 F = b.mass[k] * g, T = Vec3::Zero();
+    for (std::size_t i = f; i < e; ++i) {
+      F += sF[i];
+      T += sT[i] + (sp.x[i] - b.x[k]).cross(sF[i]);
+    }
+    b.force[k] = F;
+    b.torque[k] = T;
+  }
+}
+
+void Simulation::Impl::fill_view() const {
+  view.state = &st;
+  view.walls = &wall_ptrs;
+  view.wall_names = &s.wall_names;
+  view.materials = &s.materials;
+  view.shapes = &s.shapes;
+  view.contact_count = &ccount;
+  view.time = time;
+  view.dt = dt;
+  view.step = step;
+  view.gravity = s.gravity;
+  view.output_dir = s.output_dir;
+  view.log = s.log;
+  Real et = 0, er = 0;
+  const auto& b = st.bodies;
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    et += 0.5 * b.mass[k] * b.v[k].squaredNorm();
+    er += 0.5 * b.L[k].dot(b.omega[k]);
+  }
+  view.kinetic_energy = et;
+  view.rotational_energy = er;
+  view.elastic_energy = 0;
+  view.n_contacts = n_pp;
+  view.n_wall_contacts = n_pw;
+}
+
+void Simulation::Impl::refresh_ins_hash() {
+  if (ins_hash_step == step && ins_hash_n == st.spheres.size()) return;
+  ins_hash.clear();
+  for (std::size_t i = 0; i < st.spheres.size(); ++i) ins_hash[hash_key(st.spheres.x[i])].push_back(static_cast<Index>(i));
+  ins_hash_step = step;
+  ins_hash_n = st.spheres.size();
+}
+
+// ------------------------------------------------------------------------------------------------ Simulation
+
+Simulation::Simulation(SimulationSetup setup) : p_(std::make_unique<Impl>()) {
+  Impl& m = *p_;
+  m.s = std::move(setup);
+  SimulationSetup& s = m.s;
+  if (!s.contact) throw ConfigError(SourceLocation{}, "contact", "no contact model");
+  if (!s.integrator) s.integrator = own<Integrator>(std::make_unique<VelocityVerletIntegrator>());
+  m.second_order = s.integrator->order() >= 2;
+  if (s.interactions.n_materials() != s.materials.size()) {
+    // a default-constructed table: every pair takes the schema defaults
+    if (s.interactions.n_materials() == 0) s.interactions = InteractionTable(s.materials.size());
+    else throw ConfigError(SourceLocation{}, "interactions", "interaction table size does not match the materials");
+  }
+  m.nm = s.materials.size();
+#ifdef _OPENMP
+  m.threads = s.threads > 0 ? s.threads : omp_get_max_threads();
+#else
+  m.threads = 1;
+#endif
+  m.chunk = std::max(64, s.contact_chunk);
+  m.prepare_shapes();
+  m.compute_time_step();
+  Real rmin = std::numeric_limits<Real>::infinity();
+  for (const auto& e : s.shapes)
+    for (Real r : e.shape.radii) rmin = std::min(rmin, r);
+  if (!std::isfinite(rmin)) rmin = 1e-3;
+  m.skin = s.skin > 0 ? s.skin : 0.4 * rmin;
+  m.cell = s.cell_size > 0 ? s.cell_size : 2.0 * std::max(m.r_max, rmin) + m.skin;
+  m.ins_cell = 2.0 * std::max(m.r_max, rmin);
+  const ContactModelInfo info = s.contact->info();
+  m.H = info.history_doubles;
+  s.contact->prepare(s.materials, s.interactions);
+  s.wall_names.resize(s.walls.size());
+  for (std::size_t w = 0; w < s.walls.size(); ++w) {
+    if (!s.walls[w]) throw ConfigError(SourceLocation{}, "walls", "empty wall");
+    if (s.wall_names[w].empty()) s.wall_names[w] = "wall" + std::to_string(w);
+    m.wall_ptrs.push_back(s.walls[w].get());
+    std::vector<Index> mats;
+    for (const auto& part : s.walls[w]->parts()) {
+      if (part.material < 0 || part.material >= m.nm)
+        throw ConfigError(SourceLocation{}, "walls." + s.wall_names[w] + "." + part.name,
+                          "wall part has no valid material");
+      mats.push_back(part.material);
+    }
+    m.wall_part_mat.push_back(std::move(mats));
+    s.walls[w]->set_time(0);
+  }
+  m.wall_travel.assign(s.walls.size(), 0.0);
+  s.observer_names.resize(s.observers.size());
+  for (std::size_t k = 0; k < s.observers.size(); ++k)
+    if (s.observer_names[k].empty()) s.observer_names[k] = "observer" + std::to_string(k);
+  m.scratch.resize(static_cast<std::size_t>(std::max(1, m.threads)));
+  for (auto& sc : m.scratch) {
+    sc.in.resize(static_cast<std::size_t>(m.chunk));
+    sc.out.resize(static_cast<std::size_t>(m.chunk));
+    sc.slot.resize(static_cast<std::size_t>(m.chunk));
+    sc.hist.resize(static_cast<std::size_t>(m.chunk) * static_cast<std::size_t>(m.H));
+  }
+  m.rng.seed(s.seed);
+  m.fill_view();
+}
+
+Simulation::~Simulation() = default;
+
+const SimView& Simulation::view() const {
+  p_->fill_view();
+  return p_->view;
+}
+
+std::vector<Index> Simulation::classes_of(const std::string& generator) const {
+  std::vector<Index> out;
+  for (std::size_t k = 0; k < p_->s.shapes.size(); ++k)
+    if (p_->s.shapes[k].generator == generator) out.push_back(static_cast<Index>(k));
+  return out;
+}
+
+Index Simulation::add_body(Index shape, const Vec3& x, const Quat& q, const Vec3& v) {
+  Impl& m = *p_;
+  if (shape < 0 || static_cast<std::size_t>(shape) >= m.s.shapes.size())
+    throw std::out_of_range("add_body: unknown shape class");
+  const ShapeLibraryEntry& e = m.s.shapes[static_cast<std::size_t>(shape)];
+  auto& b = m.st.bodies;
+  auto& sp = m.st.spheres;
+  const Index id = static_cast<Index>(b.size());
+  const Quat qn = q.normalized();
+  b.x.push_back(x);
+  b.v.push_back(v);
+  b.q.push_back(qn);
+  b.L.push_back(Vec3::Zero());
+  b.omega.push_back(Vec3::Zero());
+  b.force.push_back(Vec3::Zero());
+  b.torque.push_back(Vec3::Zero());
+  b.mass.push_back(e.mass);
+  b.inertia.push_back(e.inertia);
+  b.shape.push_back(shape);
+  b.first_sphere.push_back(static_cast<Index>(sp.size()));
+  b.n_spheres.push_back(static_cast<Index>(e.shape.radii.size()));
+  const Mat3 R = qn.toRotationMatrix();
+  for (std::size_t k = 0; k < e.shape.radii.size(); ++k) {
+    sp.x.push_back(x + R * e.shape.offsets[k]);
+    sp.offset.push_back(e.shape.offsets[k]);
+    sp.radius.push_back(e.shape.radii[k]);
+    sp.body.push_back(id);
+    sp.material.push_back(e.material);
+    if (m.ins_hash_n + 1 == sp.size() && m.ins_hash_step == m.step) {
+      m.ins_hash[m.hash_key(sp.x.back())].push_back(static_cast<Index>(sp.size() - 1));
+      m.ins_hash_n = sp.size();
+    }
+  }
+  const std::size_t n = sp.size();
+  m.sF.resize(n, Vec3::Zero());
+  m.sT.resize(n, Vec3::Zero());
+  m.x_build.resize(n, Vec3::Zero());
+  m.ccount.resize(n, 0);
+  m.need_rebuild = true;
+  m.forces_valid = false;
+  return id;
+}
+
+bool Simulation::is_free(Index shape, const Vec3& x, const Quat& q) const {
+  Impl& m = *p_;
+  const ShapeLibraryEntry& e = m.s.shapes.at(static_cast<std::size_t>(shape));
+  m.refresh_ins_hash();
+  const Mat3 R = q.normalized().toRotationMatrix();
+  const auto& sp = m.st.spheres;
+  for (std::size_t k = 0; k < e.shape.radii.size(); ++k) {
+    const Vec3 c = x + R * e.shape.offsets[k];
+    const Real r = e.shape.radii[k];
+    for (const Wall* w : m.wall_ptrs)
+      if (w->clearance(c) < r) return false;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          auto it = m.ins_hash.find(m.hash_key(c + m.ins_cell * Vec3(dx, dy, dz)));
+          if (it == m.ins_hash.end()) continue;
+          for (Index j : it->second) {
+            const Real rr = r + sp.radius[static_cast<std::size_t>(j)];
+            if ((sp.x[static_cast<std::size_t>(j)] - c).squaredNorm() < rr * rr) return false;
+          }
+        }
+  }
+  return true;
+}
+
+void Simulation::step() {
+  Impl& m = *p_;
+  for (auto& ins : m.s.inserters)
+    if (ins->active(m.time)) ins->insert(*this, m.rng, m.time);
+  if (m.second_order && !m.forces_valid) {
+    m.update_spheres();
+    m.compute_forces(m.time);
+  }
+  ThreadGuard guard(m.nt(m.st.bodies.size()));
+  m.s.integrator->pre_force(m.st.bodies, m.dt);
+  const Real t_force = m.second_order ? m.time + m.dt : m.time;
+  m.update_spheres();
+  m.compute_forces(t_force);
+  m.s.integrator->post_force(m.st.bodies, m.dt);
+  m.update_spheres();
+  m.time += m.dt;
+  ++m.step;
+  for (auto& w : m.s.walls) w->set_time(m.time);
+  m.forces_valid = m.second_order;
+  if (m.step % 1000 == 0) {
+    for (std::size_t k = 0; k < m.st.bodies.size(); ++k)
+      if (!m.st.bodies.x[k].allFinite() || !m.st.bodies.v[k].allFinite())
+        throw SimulationError(fmt::format("body {} has a non-finite state at t = {:.6g} s (step {}): unstable time "
+                                          "step or overlapping insertion",
+                                          k, m.time, m.step));
+  }
+}
+
+void Simulation::steps(long long n) {
+  for (long long k = 0; k < n; ++k) step();
+}
+
+void Simulation::insert_initial() {
+  Impl& m = *p_;
+  Real settle_e = 0, settle_t = 0;
+  for (auto& ins : m.s.inserters) {
+    ins->insert(*this, m.rng, m.time);
+    settle_e = std::max(settle_e, ins->settle_energy_per_body());
+    settle_t = std::max(settle_t, ins->max_settle_time());
+  }
+  if (m.s.log) m.s.log->info("inserted {} bodies ({} spheres)", m.st.bodies.size(), m.st.spheres.size());
+  if (settle_e <= 0 || m.st.bodies.size() == 0) return;
+  const Real t_end = m.time + (settle_t > 0 ? settle_t : std::numeric_limits<Real>::infinity());
+  const long long check = std::max<long long>(1, static_cast<long long>(1e-3 / m.dt));
+  long long k = 0;
+  for (;;) {
+    step();
+    if (++k % check == 0) {
+      const Energies e = energies();
+      if (e.total() / static_cast<Real>(m.st.bodies.size()) < settle_e) break;
+    }
+    if (m.time >= t_end) {
+      if (m.s.log) m.s.log->warn("settling stopped at max_settle_time {:.3g} s before reaching {:.3g} J per body", settle_t, settle_e);
+      break;
+    }
+  }
+  if (m.s.log) m.s.log->info("settled after {} steps, t = {:.4g} s", k, m.time);
+}
+
+void Simulation::run() {
+  Impl& m = *p_;
+  const Real t_end = m.time + m.s.duration;
+  const long long n_steps = static_cast<long long>(std::llround(m.s.duration / m.dt));
+  std::vector<long long> every;
+  for (auto& o : m.s.observers) every.push_back(o->every(m.dt));
+  for (auto& o : m.s.observers) o->on_start(view());
+  const auto t0 = std::chrono::steady_clock::now();
+  auto last = t0;
+  const long long start_step = m.step;
+  for (long long k = 0; k < n_steps; ++k) {
+    step();
+    for (std::size_t q = 0; q < m.s.observers.size(); ++q)
+      if (every[q] > 0 && m.step % every[q] == 0) m.s.observers[q]->on_step(view());
+    if ((k & 63) == 63 || k + 1 == n_steps) {
+      const auto now = std::chrono::steady_clock::now();
+      const double since = std::chrono::duration<double>(now - last).count();
+      if (since >= m.s.progress_interval_s || k + 1 == n_steps) {
+        last = now;
+        const double el = std::chrono::duration<double>(now - t0).count();
+        Progress pr;
+        pr.time = m.time;
+        pr.end_time = t_end;
+        pr.step = m.step;
+        pr.steps_per_s = el > 0 ? static_cast<double>(m.step - start_step) / el : 0;
+        pr.eta_s = pr.steps_per_s > 0 ? static_cast<double>(n_steps - k - 1) / pr.steps_per_s : 0;
+        pr.n_contacts = m.n_pp + m.n_pw;
+        if (m.s.progress) m.s.progress(pr);
+        else if (m.s.log)
+          m.s.log->info("t = {:.4f} / {:.4f} s, step {}, {:.0f} steps/s, {} contacts, ETA {:.0f} s", pr.time,
+                        pr.end_time, pr.step, pr.steps_per_s, pr.n_contacts, pr.eta_s);
+      }
+    }
+  }
+  for (auto& o : m.s.observers) o->on_finish(view());
+}
+
+std::map<std::string, Real> Simulation::results() const {
+  std::map<std::string, Real> r;
+  for (std::size_t k = 0; k < p_->s.observers.size(); ++k)
+    for (const auto& [key, v] : p_->s.observers[k]->results()) r[p_->s.observer_names[k] + "." + key] = v;
+  return r;
+}
+
+std::vector<std::string> Simulation::failures() const {
+  std::vector<std::string> f;
+  for (std::size_t k = 0; k < p_->s.observers.size(); ++k) {
+    const std::string msg = p_->s.observers[k]->failure();
+    if (!msg.empty()) f.push_back(p_->s.observer_names[k] + ": " + msg);
+  }
+  return f;
+}
+
+const ParticleState& Simulation::state() const { return p_->st; }
+
+void Simulation::set_body_velocity(Index body, const Vec3& v, const Vec3& omega) {
+  auto& b = p_->st.bodies;
+  const std::size_t k = static_cast<std::size_t>(body);
+  b.v.at(k) = v;
+  b.L[k] = body_angular_momentum(b.q[k], b.inertia[k], omega);
+  b.omega[k] = body_omega(b.q[k], b.inertia[k], b.L[k]);
+  p_->forces_valid = false;
+}
+
+Real Simulation::time() const { return p_->time; }
+long long Simulation::step_count() const { return p_->step; }
+Real Simulation::dt() const { return p_->dt; }
+Real Simulation::rayleigh_time() const { return p_->t_rayleigh; }
+Real Simulation::skin() const { return p_->skin; }
+
+Energies Simulation::energies() const {
+  p_->fill_view();
+  return Energies{p_->view.kinetic_energy, p_->view.rotational_energy};
+}
+
+long long Simulation::n_contacts() const { return p_->n_pp; }
+long long Simulation::n_wall_contacts() const { return p_->n_pw; }
+long long Simulation::n_neighbour_pairs() const { return static_cast<long long>(p_->pi.size()); }
+long long Simulation::n_rebuilds() const { return p_->n_rebuilds; }
+const std::vector<int>& Simulation::contact_count() const { return p_->ccount; }
+const std::vector<ShapeLibraryEntry>& Simulation::shapes() const { return p_->s.shapes; }
+const MaterialTable& Simulation::materials() const { return p_->s.materials; }
+const std::vector<const Wall*>& Simulation::walls() const { return p_->wall_ptrs; }
+
+std::vector<ContactRecord> Simulation::contacts() const {
+  const Impl& m = *p_;
+  std::vector<ContactRecord> out;
+  const std::size_t h = static_cast<std::size_t>(m.H);
+  const auto& sp = m.st.spheres;
+  for (std::size_t k = 0; k < m.nslots() && k < m.touch.size(); ++k) {
+    if (!m.touch[k]) continue;
+    ContactRecord r;
+    if (k < m.P()) {
+      r.i = m.pi[k];
+      r.j = m.pj[k];
+      const Vec3 d = sp.x[static_cast<std::size_t>(r.i)] - sp.x[static_cast<std::size_t>(r.j)];
+      r.normal = d.normalized();
+      r.overlap = sp.radius[static_cast<std::size_t>(r.i)] + sp.radius[static_cast<std::size_t>(r.j)] - d.norm();
+    } else {
+      const std::size_t w = k - m.P();
+      r.i = m.wc[w].sphere;
+      r.feature = m.wc[w].feature;
+      std::size_t wi = 0;
+      while (w >= m.wall_begin[wi + 1]) ++wi;
+      r.wall = static_cast<Index>(wi);
+      r.normal = m.wg[w].n;
+      r.overlap = m.wg[w].overlap;
+    }
+    r.force = m.oF[k];
+    r.torque_i = m.oTi[k];
+    r.torque_j = m.oTj[k];
+    r.history.assign(m.hist.begin() + static_cast<std::ptrdiff_t>(k * h), m.hist.begin() + static_cast<std::ptrdiff_t>((k + 1) * h));
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+}  // namespace granum

@@ -1,0 +1,1 @@
+granum_add_plugin(contact hertz_mindlin SOURCES plugin.cpp)

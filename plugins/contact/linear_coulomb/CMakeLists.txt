@@ -1,0 +1,1 @@
+granum_add_plugin(contact linear_coulomb SOURCES plugin.cpp)

@@ -1,0 +1,1 @@
+granum_add_plugin(integrator euler SOURCES plugin.cpp)

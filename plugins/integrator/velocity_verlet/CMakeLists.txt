@@ -1,0 +1,1 @@
+granum_add_plugin(integrator velocity_verlet SOURCES plugin.cpp)

@@ -1,0 +1,1 @@
+granum_add_plugin(wall drum SOURCES plugin.cpp)

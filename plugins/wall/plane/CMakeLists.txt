@@ -1,0 +1,1 @@
+granum_add_plugin(wall plane SOURCES plugin.cpp)

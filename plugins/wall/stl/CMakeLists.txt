@@ -1,0 +1,1 @@
+granum_add_plugin(wall stl SOURCES plugin.cpp)

@@ -1,0 +1,322 @@
+// Verification (6) drum co-rotation, (7) bitwise identical results with 1 and 2 threads, (8) contact history
+// across neighbour rebuilds and its reset when a contact opens; plus wall geometry and the composite model.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstring>
+
+#include "engine_test_helpers.hpp"
+#include "granum/engine/composite_contact_model.hpp"
+#include "granum/engine/walls/stl.hpp"
+
+using namespace granum;
+using namespace granum::test;
+
+namespace {
+
+struct DrumCase {
+  Real mu = 0.8, mu_r = 0.1;
+  Real rpm = 10;
+  Real start = 0.4;  // drum at rest while the bed settles
+  int threads = 1;
+  Real skin = 0;
+  int chunk = 2048;
+  Real D = 0.04, L = 0.012;
+};
+
+std::unique_ptr<Simulation> drum_sim(const DrumCase& c) {
+  SimulationSetup s;
+  const Index mp = s.materials.add(material("p", 1e6, 0.3, 1000));
+  const Index mw = s.materials.add(material("steel", 7e10, 0.3, 7800));
+  s.interactions = InteractionTable(2);
+  for (Index a = 0; a < 2; ++a)
+    for (Index b = 0; b < 2; ++b) set_pair(s.interactions, a, b, 0.4, c.mu, c.mu_r);
+  const Real r = 2e-3;
+  s.shapes = {sphere_class(r, mp)};
+  s.contact = model(HMCdt{});
+  s.dt_rayleigh_fraction = 0.3;
+  s.threads = c.threads;
+  s.skin = c.skin;
+  s.contact_chunk = c.chunk;
+  DrumConfig d;
+  d.inner_diameter = c.D;
+  d.inner_length = c.L;
+  d.plate_angle_deg = 90;  // axis +y
+  d.rpm = c.rpm;
+  d.start_time = c.start;
+  d.shell_material = d.base_material = d.cover_material = mw;
+  s.walls.push_back(own<Wall>(std::make_unique<DrumWall>(d)));
+  auto sim = std::make_unique<Simulation>(std::move(s));
+  // a loose lattice in the lower half of the drum
+  const Real R = 0.5 * c.D, h = 2.2 * r;
+  int k = 0;
+  for (Real y = r * 1.1; y < c.L - r * 1.1; y += h)
+    for (Real x = -R; x < R; x += h)
+      for (Real z = -R; z < 0.3 * R; z += h) {
+        const Vec3 p(x + 0.1 * r * ((k * 7) % 3), y, z);
+        ++k;
+        if (std::hypot(p.x(), p.z()) < R - 1.1 * r && sim->is_free(0, p, Quat::Identity()))
+          sim->add_body(0, p, Quat::Identity(), Vec3::Zero());
+      }
+  return sim;
+}
+
+// Mean angular velocity of the bodies about the drum axis (+y through the origin), over the drum's.
+Real corotation(const Simulation& sim, Real rpm) {
+  const auto& b = sim.state().bodies;
+  Real sum = 0;
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    const Vec3 rho(b.x[k].x(), 0, b.x[k].z());
+    sum += rho.cross(b.v[k]).y() / rho.squaredNorm();
+  }
+  return sum / static_cast<Real>(b.size()) / (rpm * 2 * kPi / 60);
+}
+
+bool bitwise_equal(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
+}
+
+}  // namespace
+
+TEST_CASE("drum: a frictional bed co-rotates with a slow drum, a frictionless one does not",
+          "[engine][verification]") {
+  // Reference: solid-body rotation. With mu = 0.8 the bed is carried with the shell (mean angular velocity of the
+  // particles about the axis = drum's, before the bed reaches its angle of repose: 15 deg after 0.25 s at 10 rpm);
+  // with mu = 0 everywhere the shell slides under the bed (ratio ~ 0). Criteria: > 0.8 resp. |ratio| < 0.1.
+  DrumCase c;
+  auto sim = drum_sim(c);
+  REQUIRE(sim->state().bodies.size() >= 30);
+  while (sim->time() < c.start + 0.25) sim->step();
+  const Real ratio = corotation(*sim, c.rpm);
+  INFO("bodies " << sim->state().bodies.size() << ", co-rotation ratio (mu = 0.8) " << ratio);
+  CHECK(ratio > 0.8);
+  CHECK(ratio < 1.2);
+  DrumCase f = c;
+  f.mu = 0;
+  f.mu_r = 0;
+  auto sim0 = drum_sim(f);
+  while (sim0->time() < f.start + 0.25) sim0->step();
+  const Real ratio0 = corotation(*sim0, f.rpm);
+  INFO("co-rotation ratio (mu = 0) " << ratio0);
+  CHECK(std::abs(ratio0) < 0.1);
+}
+
+TEST_CASE("drum: results are bitwise identical with 1 and 2 threads", "[engine][verification]") {
+  // Reference: the fixed-order reduction (per-sphere CSR lists in slot order) makes every floating-point sum
+  // independent of the thread count. Small chunks so that both threads really take part.
+  DrumCase c;
+  c.D = 0.06;
+  c.L = 0.016;
+  c.start = 0.05;
+  c.chunk = 64;
+  auto a = drum_sim(c);
+  c.threads = 2;
+  auto b = drum_sim(c);
+  REQUIRE(a->state().bodies.size() > 100);
+  for (int k = 0; k < 1500; ++k) {
+    a->step();
+    b->step();
+  }
+  CHECK(a->n_contacts() > 50);
+  CHECK(bitwise_equal(a->state().bodies.x, b->state().bodies.x));
+  CHECK(bitwise_equal(a->state().bodies.v, b->state().bodies.v));
+  CHECK(bitwise_equal(a->state().bodies.L, b->state().bodies.L));
+}
+
+TEST_CASE("contact history survives neighbour rebuilds", "[engine][verification]") {
+  // Reference: history is carried over by key (i, j) / (wall, sphere, feature), so a run that rebuilds almost every
+  // step (tiny skin) and one that rarely rebuilds give the same trajectory (here even bitwise: non-touching list
+  // entries contribute nothing). If history were lost at a rebuild, the static friction of the settled bed would
+  // reset and the runs would differ.
+  DrumCase c;
+  c.start = 0.1;
+  c.skin = 2e-6;
+  auto a = drum_sim(c);
+  c.skin = 1.5e-3;
+  auto b = drum_sim(c);
+  for (int k = 0; k < 4000; ++k) {
+    a->step();
+    b->step();
+  }
+  INFO("rebuilds: " << a->n_rebuilds() << " vs " << b->n_rebuilds());
+  CHECK(a->n_rebuilds() > 10 * b->n_rebuilds());
+  Real worst = 0;
+  for (std::size_t k = 0; k < a->state().bodies.size(); ++k)
+    worst = std::max(worst, (a->state().bodies.x[k] - b->state().bodies.x[k]).norm());
+  CHECK(worst < 1e-12);
+}
+
+TEST_CASE("contact history is dropped when the contact opens", "[engine][verification]") {
+  // A sphere bouncing obliquely on a plane (e = 0.9, mu = 0.5): at the first touching step of the second impact the
+  // tangential spring holds only that step's increment |v_t| dt, not the spring left from the first impact.
+  SimulationSetup s;
+  const Index mp = s.materials.add(material("p", 1e7, 0.3, 1000));
+  s.interactions = InteractionTable(1);
+  set_pair(s.interactions, 0, 0, 0.9, 0.5);
+  const Real R = 2e-3;
+  s.shapes = {sphere_class(R, mp)};
+  s.contact = model(HMNone{});
+  s.dt_rayleigh_fraction = 0.1;
+  s.skin = 5e-3;  // the sphere stays in the candidate list between the bounces
+  s.walls.push_back(plane(Vec3::Zero(), Vec3::UnitZ(), mp));
+  Simulation sim(std::move(s));
+  sim.add_body(0, Vec3(0, 0, R + 1e-4), Quat::Identity(), Vec3(0.05, 0, -0.3));
+  int impacts = 0;
+  bool touching = false;
+  Real spring_at_first_step = -1, spring_max_first = 0;
+  for (int k = 0; k < 200000 && impacts < 2; ++k) {
+    sim.step();
+    const auto cs = sim.contacts();
+    const bool t = !cs.empty();
+    if (t) {
+      const Real sp = Vec3(cs[0].history[0], cs[0].history[1], cs[0].history[2]).norm();
+      if (!touching) {
+        ++impacts;
+        if (impacts == 2) spring_at_first_step = sp;
+      }
+      if (impacts == 1) spring_max_first = std::max(spring_max_first, sp);
+    }
+    touching = t;
+  }
+  REQUIRE(impacts == 2);
+  const Real vt_dt = 0.1 * sim.dt();  // |v_t| <= |v| of the slow sphere
+  INFO("spring max in 1st impact " << spring_max_first << ", at the start of the 2nd " << spring_at_first_step);
+  CHECK(spring_max_first > 5 * spring_at_first_step);
+  CHECK(spring_at_first_step <= vt_dt);
+}
+
+TEST_CASE("drum wall geometry: frame, rim contacts, clearance", "[engine]") {
+  DrumConfig d;
+  d.inner_diameter = 0.1;
+  d.inner_length = 0.04;
+  d.plate_angle_deg = 45;
+  d.rpm = 6;
+  DrumWall w(d);
+  CHECK(w.axis().isApprox(Vec3(0, std::sqrt(0.5), std::sqrt(0.5))));
+  SphereArrays sp;
+  // a sphere in the rim corner of shell and base: at s = 0.004, rho = 0.047, r = 0.005
+  const Vec3 e1 = Vec3(0, std::sqrt(0.5), -std::sqrt(0.5));  // radial, down the slope
+  sp.x = {0.004 * w.axis() + 0.047 * e1};
+  sp.radius = {0.005};
+  std::vector<WallCandidate> cand;
+  w.find_candidates(sp, 0.001, cand);
+  REQUIRE(cand.size() == 2);
+  std::vector<WallContactGeom> g(2);
+  w.set_time(1.0);
+  w.evaluate(sp, cand, g);
+  CHECK(g[0].touching);
+  CHECK(g[0].overlap == Approx(0.002));
+  CHECK(g[0].n.isApprox(-e1));
+  CHECK(g[1].touching);
+  CHECK(g[1].overlap == Approx(0.001));
+  CHECK(g[1].n.isApprox(w.axis()));
+  // shell point velocity = omega a x (p - c): |v| = omega R
+  CHECK(g[0].wall_velocity.norm() == Approx(6 * 2 * kPi / 60 * 0.05));
+  CHECK(w.clearance(sp.x[0]) == Approx(0.003));
+}
+
+TEST_CASE("STL wall: one contact at shared edges and vertices, same force as a plane", "[engine][verification]") {
+  // A 4-triangle fan (square, centre vertex) and a sphere pressed onto the centre vertex, onto a shared edge and
+  // onto a face: exactly one contact each time, with the plane's overlap and normal. A ridge (two faces at 90 deg):
+  // one edge contact. A concave corner: two face contacts.
+  StlTriangles m;
+  m.vertices = {{0, 0, 0}, {-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 4, 1}};
+  StlWall w(m, 0);
+  SphereArrays sp;
+  sp.x = {{0, 0, 0.09}, {0.5, 0, 0.09}, {0.3, -0.5, 0.09}};
+  sp.radius = {0.1, 0.1, 0.1};
+  std::vector<WallCandidate> cand;
+  w.find_candidates(sp, 0.01, cand);
+  std::vector<WallContactGeom> g(cand.size());
+  w.evaluate(sp, cand, g);
+  std::vector<int> n(3, 0);
+  for (std::size_t k = 0; k < cand.size(); ++k)
+    if (g[k].touching) {
+      ++n[static_cast<std::size_t>(cand[k].sphere)];
+      CHECK(g[k].overlap == Approx(0.01));
+      CHECK(g[k].n.isApprox(Vec3::UnitZ()));
+    }
+  CHECK(n == std::vector<int>{1, 1, 1});
+  // ridge along y at x = 0, z = 0.5 (roof), sphere above the ridge line
+  StlTriangles ridge;
+  ridge.vertices = {{-0.5, -1, 0}, {0, -1, 0.5}, {0, 1, 0.5}, {-0.5, 1, 0}, {0.5, -1, 0}, {0.5, 1, 0}};
+  ridge.triangles = {{0, 1, 2}, {0, 2, 3}, {1, 4, 5}, {1, 5, 2}};
+  StlWall rw(ridge, 0);
+  SphereArrays s2;
+  s2.x = {{0, 0, 0.59}};
+  s2.radius = {0.1};
+  cand.clear();
+  rw.find_candidates(s2, 0.01, cand);
+  g.assign(cand.size(), {});
+  rw.evaluate(s2, cand, g);
+  int touching = 0;
+  for (const auto& x : g) touching += x.touching;
+  CHECK(touching == 1);
+  // concave: a sphere in a valley touching both faces
+  StlTriangles valley = ridge;
+  for (auto& v : valley.vertices) v.z() = -v.z();
+  StlWall vw(valley, 0);
+  s2.x = {{0, 0, -0.5 + 0.1 * std::sqrt(2.0) - 0.005}};
+  cand.clear();
+  vw.find_candidates(s2, 0.01, cand);
+  g.assign(cand.size(), {});
+  vw.evaluate(s2, cand, g);
+  touching = 0;
+  for (const auto& x : g) touching += x.touching;
+  CHECK(touching == 2);
+}
+
+TEST_CASE("composite of slot models equals the fused preset", "[engine]") {
+  auto run = [](bool composite) {
+    SimulationSetup s;
+    const Index mp = s.materials.add(material("p", 1e7, 0.3, 1000));
+    s.interactions = InteractionTable(1);
+    set_pair(s.interactions, 0, 0, 0.5, 0.4, 0.2);
+    s.shapes = {sphere_class(2e-3, mp)};
+    if (composite) {
+      auto c = std::make_unique<CompositeContactModel>();
+      c->add(model(kernels::RollingCdt{}));
+      c->add(model(kernels::HertzNormal{}));
+      c->add(model(kernels::MindlinNoSlip{}));
+      s.contact = own<ContactModel>(std::move(c));
+    } else {
+      s.contact = model(HMCdt{});
+    }
+    s.dt_rayleigh_fraction = 0.2;
+    s.walls.push_back(plane(Vec3::Zero(), Vec3::UnitZ(), mp));
+    auto sim = std::make_unique<Simulation>(std::move(s));
+    sim->add_body(0, Vec3(0, 0, 2.1e-3), Quat::Identity(), Vec3(0.2, 0, -0.1));
+    sim->add_body(0, Vec3(0.006, 0, 2.1e-3), Quat::Identity(), Vec3(-0.2, 0, -0.1));
+    sim->steps(3000);
+    return sim;
+  };
+  auto a = run(true), b = run(false);
+  for (std::size_t k = 0; k < 2; ++k) {
+    CHECK((a->state().bodies.x[k] - b->state().bodies.x[k]).norm() < 1e-15);
+    CHECK((a->state().bodies.omega[k] - b->state().bodies.omega[k]).norm() < 1e-9);
+  }
+  // bad combinations
+  CompositeContactModel c;
+  c.add(model(kernels::MindlinNoSlip{}));
+  CHECK_THROWS_AS(c.add(model(kernels::MindlinNoSlip{})), ConfigError);
+  CHECK_THROWS_AS(c.add(model(HMNone{})), ConfigError);
+  CHECK_THROWS_AS(c.validate(), ConfigError);
+}
+
+TEST_CASE("time step above the Rayleigh time is refused", "[engine]") {
+  SimulationSetup s;
+  s.materials.add(material("p", 1.13e7, 0.22, 1370));
+  s.shapes = {sphere_class(0.575e-3, 0)};
+  s.contact = model(HMNone{});
+  s.dt = 1e-4;
+  CHECK_THROWS_AS(Simulation(std::move(s)), ConfigError);
+  SimulationSetup s2;
+  s2.materials.add(material("p", 1.13e7, 0.22, 1370));
+  s2.shapes = {sphere_class(0.575e-3, 0)};
+  s2.contact = model(HMNone{});
+  s2.dt_rayleigh_fraction = 0.3;
+  Simulation sim(std::move(s2));
+  // PHYSICS.md §4: T_R = 2.18e-5 s for the smallest wheat sphere, 30 % = 6.54e-6 s
+  CHECK(sim.rayleigh_time() == Approx(2.18e-5).epsilon(0.01));
+  CHECK(sim.dt() == Approx(6.54e-6).epsilon(0.01));
+}
