@@ -22,3 +22,10 @@ add_test(NAME "integration: out-of-tree plugin built with find_package(Granum) r
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree_plugin.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties("integration: out-of-tree plugin built with find_package(Granum) runs a scenario"
                      PROPERTIES LABELS "integration;install" TIMEOUT 600)
+
+# A campaign killed with kill -9 resumes without losing or repeating points and matches an uninterrupted one.
+add_test(NAME "integration: campaign killed with kill -9 resumes to the uninterrupted result"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_resume.sh $<TARGET_FILE:granum_cli>
+                 ${CMAKE_SOURCE_DIR}/tests/data/studies/tiny_study.toml)
+set_tests_properties("integration: campaign killed with kill -9 resumes to the uninterrupted result"
+                     PROPERTIES LABELS "integration;campaign" TIMEOUT 600)

@@ -83,8 +83,8 @@ std::string closest_match(const std::string& word, const std::vector<std::string
       best = c;
     }
   }
-  // A plausible typo: at most a third of the word's letters wrong (and at least one allowed).
-  const std::size_t limit = std::max<std::size_t>(1, word.size() / 3);
+  // A plausible typo: at most a third of the word's letters wrong (and at least two allowed: "plain" -> "plane").
+  const std::size_t limit = std::max<std::size_t>(2, word.size() / 3);
   return best_d <= limit ? best : std::string();
 }
 

@@ -281,7 +281,9 @@ void resolve_contact(Ctx& c) {
     in.type = type;
     in.entry = e;
     in.where = location_of(*tbl, "contact", &c.sc.overrides);
+    const std::size_t before = c.diags.size();
     in.params = validate_table(*tbl, e->params, "contact", c.diags, &c.sc.overrides, {"type"});
+    in.valid = c.diags.size() == before;
     c.sc.contact.push_back(std::move(in));
     return;
   }
@@ -338,7 +340,9 @@ void resolve_contact(Ctx& c) {
     in.type = full;
     in.entry = e;
     in.where = location_of(*sn, path, &c.sc.overrides);
+    const std::size_t before = c.diags.size();
     in.params = validate_table(*params, e->params, path, c.diags, &c.sc.overrides, {"type"});
+    in.valid = c.diags.size() == before;
     c.sc.contact.push_back(std::move(in));
   }
 }
@@ -402,6 +406,7 @@ Scenario load_scenario(const fs::path& file, const std::vector<Override>& overri
   bctx.share_dir = rt.share_dir;
   bctx.materials = &sc.materials;
   for (auto& in : sc.contact) {
+    if (!in.valid) continue;  // its parameters are already reported; the factory would read missing values
     try {
       bctx.name = in.name;
       sc.contact_models.push_back(rt.registry().make<ContactModel>(Kind::contact_model, in.type, in.params, bctx));
@@ -409,6 +414,8 @@ Scenario load_scenario(const fs::path& file, const std::vector<Override>& overri
       diags.append(e.diagnostics());
     } catch (const PluginError& e) {
       diags.error(in.where, "contact", e.what());
+    } catch (const std::exception& e) {
+      diags.error(in.where, "contact", std::string("cannot build the contact model: ") + e.what());
     }
   }
   ParamSchema material_schema = core_material_schema();

@@ -33,6 +33,7 @@ struct Instance {
   ParamTable params;    // validated, defaults filled
   SourceLocation where;
   const RegistryEntry* entry = nullptr;
+  bool valid = true;  // false when its table had errors (the factory is then not called)
 };
 
 struct TimeStepSpec {
