@@ -10,14 +10,14 @@ trap 'rm -rf "$work"' EXIT
 "$granum" study run "$study" --output "$work/killed" > "$work/killed.txt" 2>&1 &
 pid=$!
 for _ in $(seq 1 600); do
-  n=$(ls "$work"/killed/points/*/results.json 2>/dev/null | wc -l)
+  n=$( (find "$work/killed/points" -name results.json 2>/dev/null || true) | wc -l)
   [ "$n" -ge 3 ] && break
   sleep 0.05
 done
 kill -9 "$pid" 2>/dev/null || true
 pkill -9 -f "$work/killed/points" 2>/dev/null || true
 wait "$pid" 2>/dev/null || true
-done_before=$(ls "$work"/killed/points/*/results.json | wc -l)
+done_before=$( (find "$work/killed/points" -name results.json 2>/dev/null || true) | wc -l)
 [ "$done_before" -ge 3 ] || { echo "campaign did not get going"; cat "$work/killed.txt"; exit 1; }
 stamps_before=$(for f in "$work"/killed/points/*/results.json; do stat -c '%n %y' "$f"; done)
 # Refuses to reuse a non-empty campaign folder without --resume.
