@@ -49,9 +49,9 @@ target_include_directories(granum PUBLIC
   $<BUILD_INTERFACE:${GRANUM_INCLUDE_DIR}>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(granum PUBLIC Eigen3::Eigen fmt::fmt spdlog::spdlog tomlplusplus::tomlplusplus
-                                                   nlohmann_json::nlohmann_json Boost::filesystem ${CMAKE_DL_LIBS}
-                      PRIVATE granum_warnings)
+target_link_libraries(granum PUBLIC Eigen3::Eigen fmt::fmt spdlog::spdlog tomlplusplus::tomlplusplus Boost::boost
+                                    ${CMAKE_DL_LIBS}
+                      PRIVATE nlohmann_json::nlohmann_json Boost::filesystem $<BUILD_INTERFACE:granum_warnings>)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(granum PUBLIC OpenMP::OpenMP_CXX)
 endif()
