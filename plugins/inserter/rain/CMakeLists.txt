@@ -1,0 +1,1 @@
+granum_add_plugin(inserter rain SOURCES plugin.cpp)

@@ -1,0 +1,101 @@
+// observer/energy: energies and contacts over time as CSV (energy.csv): translational and rotational kinetic energy,
+// the elastic energy the contact model reports (approximate), particle-particle and particle-wall contacts and the
+// mean coordination number (2 x particle-particle sphere contacts / bodies).
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <memory>
+
+#include "granum/core/atomic_file.hpp"
+#include "granum/plugin.hpp"
+
+namespace {
+
+using namespace granum;
+
+class EnergyObserver final : public Observer {
+ public:
+  EnergyObserver(const ParamTable& p, const BuildContext& ctx) : name_(ctx.name), log_(ctx.log) {
+    interval_ = p.real("interval");
+    file_ = p.string("file");
+    average_from_ = p.real("average_from");
+  }
+  long long every(Real dt) const override { return std::max<long long>(1, std::llround(interval_ / dt)); }
+  void on_start(const SimView& v) override {
+    t0_ = v.time;
+    record(v);
+  }
+  void on_step(const SimView& v) override {
+    record(v);
+    if (++since_write_ >= 20) flush(v);
+  }
+  void on_finish(const SimView& v) override {
+    if (v.step != last_step_) record(v);
+    flush(v);
+    res_["kinetic_J"] = v.kinetic_energy;
+    res_["rotational_J"] = v.rotational_energy;
+    res_["elastic_J"] = v.elastic_energy;
+    res_["contacts"] = static_cast<Real>(v.n_contacts);
+    res_["wall_contacts"] = static_cast<Real>(v.n_wall_contacts);
+    res_["coordination_number"] = cn(v);
+    res_["coordination_number_mean"] = n_avg_ ? cn_sum_ / n_avg_ : std::nan("");
+  }
+  std::map<std::string, Real> results() const override { return res_; }
+
+ private:
+  static Real cn(const SimView& v) {
+    const auto n = v.state->bodies.size();
+    return n ? 2.0 * static_cast<Real>(v.n_contacts) / static_cast<Real>(n) : 0.0;
+  }
+  void record(const SimView& v) {
+    last_step_ = v.step;
+    const Real c = cn(v);
+    if (v.time - t0_ >= average_from_ - 0.5 * v.dt) {
+      cn_sum_ += c;
+      ++n_avg_;
+    }
+    rows_ += fmt::format("{:.6g},{:.6g},{},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{:.4f}\n", v.time, v.time - t0_, v.step,
+                         v.kinetic_energy, v.rotational_energy, v.elastic_energy,
+                         v.kinetic_energy + v.rotational_energy + v.elastic_energy, v.n_contacts, v.n_wall_contacts,
+                         v.state->bodies.size(), c);
+  }
+  void flush(const SimView& v) {
+    since_write_ = 0;
+    if (v.output_dir.empty()) return;
+    write_file_atomically(v.output_dir / file_,
+                          "time_s,run_time_s,step,kinetic_J,rotational_J,elastic_J,total_J,contacts,wall_contacts,bodies,"
+                          "coordination_number\n" + rows_);
+  }
+
+  std::string name_;
+  spdlog::logger* log_;
+  Real interval_ = 0.01, average_from_ = 0, t0_ = 0;
+  std::string file_;
+  std::string rows_;
+  int since_write_ = 0;
+  long long last_step_ = -1;
+  Real cn_sum_ = 0;
+  long long n_avg_ = 0;
+  std::map<std::string, Real> res_;
+};
+
+std::unique_ptr<Observer> make(const ParamTable& p, const BuildContext& ctx) {
+  return std::make_unique<EnergyObserver>(p, ctx);
+}
+
+void register_all(Registrar& r) {
+  r.add_observer("energy", &make,
+                 "CSV of kinetic (translational, rotational) and elastic energy, contact counts and coordination "
+                 "number over time",
+                 {
+                     ParamSpec::real("interval", "s", "Simulated time between rows").positive().def(ParamValue(Real(0.01))),
+                     ParamSpec::string("file", "CSV file name in the run folder").def("energy.csv"),
+                     ParamSpec::real("average_from", "s", "coordination_number_mean averages rows from this run time on")
+                         .non_negative().def(ParamValue(Real(0.0))),
+                 });
+}
+
+}  // namespace
+
+GRANUM_PLUGIN(register_all, "granum_observer_energy", "0.1.0", "Energies and contact counts over time (CSV)")

@@ -1,0 +1,1 @@
+granum_add_plugin(observer mass_check SOURCES plugin.cpp)

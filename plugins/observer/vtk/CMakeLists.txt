@@ -1,0 +1,1 @@
+granum_add_plugin(observer vtk SOURCES plugin.cpp)

@@ -1,0 +1,120 @@
+// observer/vtk: VTK XML output that ParaView opens (granum/output/vtk_writer.hpp): every `interval` seconds the
+// spheres as an UnstructuredGrid (vtk/particles_NNNNNN.vtu: centres, radius, body_id, velocity and angular
+// velocity of the sphere's material point, contact_count) and the walls as PolyData (vtk/walls_NNNNNN.vtp, cell
+// array `part`: 0 shell, 1 base, 2 cover for a drum), indexed by the time series simulation.pvd in the run folder
+// (rewritten after each frame, so an interrupted run still opens). Every file is written atomically.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <memory>
+
+#include "granum/output/vtk_writer.hpp"
+#include "granum/plugin.hpp"
+
+namespace {
+
+using namespace granum;
+namespace fs = std::filesystem;
+
+class VtkObserver final : public Observer {
+ public:
+  VtkObserver(const ParamTable& p, const BuildContext& ctx) : name_(ctx.name), log_(ctx.log) {
+    interval_ = p.real("interval");
+    dir_ = p.string("directory");
+    walls_ = p.boolean("walls");
+    pvd_name_ = p.string("pvd");
+  }
+  long long every(Real dt) const override { return std::max<long long>(1, std::llround(interval_ / dt)); }
+  void on_start(const SimView& v) override {
+    if (v.output_dir.empty()) return;
+    fs::create_directories(v.output_dir / dir_);
+    pvd_ = std::make_unique<PvdCollection>(v.output_dir / pvd_name_);
+    write(v);
+  }
+  void on_step(const SimView& v) override {
+    if (pvd_) write(v);
+  }
+  void on_finish(const SimView& v) override {
+    if (pvd_ && v.step != last_step_) write(v);
+    if (pvd_ && log_) log_->info("observers.{}: {} frames in {} ({})", name_, frames_, (v.output_dir / dir_).string(), pvd_->path().string());
+  }
+  std::map<std::string, Real> results() const override { return {{"frames", static_cast<Real>(frames_)}}; }
+
+ private:
+  void write(const SimView& v) {
+    last_step_ = v.step;
+    const auto& sp = v.state->spheres;
+    const auto& b = v.state->bodies;
+    vel_.resize(sp.size());
+    omega_.resize(sp.size());
+    for (std::size_t s = 0; s < sp.size(); ++s) {
+      const auto k = static_cast<std::size_t>(sp.body[s]);
+      omega_[s] = b.omega[k];
+      vel_[s] = b.v[k] + b.omega[k].cross(sp.x[s] - b.x[k]);
+    }
+    ParticleFrameView f;
+    f.centres = sp.x;
+    f.radii = sp.radius;
+    f.body_id = sp.body;
+    f.velocity = vel_;
+    f.angular_velocity = omega_;
+    if (v.contact_count && v.contact_count->size() == sp.size()) {
+      cc_.assign(v.contact_count->begin(), v.contact_count->end());
+      f.contact_count = cc_;
+    }
+    const std::string stem = fmt::format("{:06d}", frames_);
+    const fs::path pf = fs::path(dir_) / ("particles_" + stem + ".vtu");
+    write_vtu_particles(v.output_dir / pf, f);
+    pvd_->add(v.time, pf, 0);
+    if (walls_ && v.walls && !v.walls->empty()) {
+      TriangleMesh m;
+      std::vector<Index> part;
+      for (const Wall* w : *v.walls) {
+        const WallMesh wm = w->mesh();
+        const auto off = static_cast<Index>(m.vertices.size());
+        m.vertices.insert(m.vertices.end(), wm.vertices.begin(), wm.vertices.end());
+        for (std::size_t t = 0; t < wm.triangles.size(); ++t) {
+          const auto& tri = wm.triangles[t];
+          m.triangles.push_back({tri[0] + off, tri[1] + off, tri[2] + off});
+          part.push_back(t < wm.part.size() ? wm.part[t] : 0);
+        }
+      }
+      const fs::path pw = fs::path(dir_) / ("walls_" + stem + ".vtp");
+      write_vtp_mesh(v.output_dir / pw, m, part);
+      pvd_->add(v.time, pw, 1);
+    }
+    ++frames_;
+  }
+
+  std::string name_;
+  spdlog::logger* log_;
+  Real interval_ = 0.1;
+  std::string dir_, pvd_name_;
+  bool walls_ = true;
+  std::unique_ptr<PvdCollection> pvd_;
+  int frames_ = 0;
+  long long last_step_ = -1;
+  std::vector<Vec3> vel_, omega_;
+  std::vector<Index> cc_;
+};
+
+std::unique_ptr<Observer> make(const ParamTable& p, const BuildContext& ctx) {
+  return std::make_unique<VtkObserver>(p, ctx);
+}
+
+void register_all(Registrar& r) {
+  r.add_observer("vtk", &make,
+                 "ParaView output: spheres (.vtu: radius, body_id, velocity, angular_velocity, contact_count) and "
+                 "wall meshes (.vtp, cell array part) every `interval`, with a .pvd time series",
+                 {
+                     ParamSpec::real("interval", "s", "Simulated time between frames").positive().def(ParamValue(Real(0.1))),
+                     ParamSpec::string("directory", "Folder for the frames, inside the run folder").def("vtk"),
+                     ParamSpec::string("pvd", "Name of the time-series file in the run folder").def("simulation.pvd"),
+                     ParamSpec::boolean("walls", "Also write the wall meshes").def(ParamValue(true)),
+                 });
+}
+
+}  // namespace
+
+GRANUM_PLUGIN(register_all, "granum_observer_vtk", "0.1.0", "VTK XML particles and walls with a .pvd time series")

@@ -1,0 +1,1 @@
+granum_add_plugin(shape multisphere_axial SOURCES plugin.cpp)

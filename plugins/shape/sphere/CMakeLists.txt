@@ -1,0 +1,1 @@
+granum_add_plugin(shape sphere SOURCES plugin.cpp)
