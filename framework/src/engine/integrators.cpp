@@ -10,15 +10,31 @@ namespace {
 inline bool isotropic(const Vec3& I) { return I.x() == I.y() && I.y() == I.z(); }
 
 // q <- exp(w dt) q (world-frame angular velocity: left multiplication).
+// The half angle h = |w| dt / 2 of a DEM step is tiny (|w| dt ~ 1e-4): below h = 1e-2 sin(h)/|w| and cos(h) come
+// from their Taylor series in h^2 (truncation error < h^8 / 362880 ~ 3e-22, i.e. exact to round-off), which needs
+// neither a square root nor trigonometric calls. Larger angles take the closed form.
 inline void advance(Quat& q, const Vec3& w, Real dt) {
-  const Real a = w.norm() * dt;
-  if (a > 0) {
-    const Real h = 0.5 * a;
-    const Vec3 axis = w * (std::sin(h) / (w.norm()));
-    const Quat dq(std::cos(h), axis.x(), axis.y(), axis.z());
+  const Real w2 = w.squaredNorm();
+  if (w2 > 0) {
+    const Real h2 = 0.25 * w2 * dt * dt;
+    Real s_over_w, c;  // sin(h) / |w|, cos(h)
+    if (h2 < 1e-4) {
+      s_over_w = 0.5 * dt * (1.0 - h2 * (1.0 / 6.0 - h2 * (1.0 / 120.0 - h2 * (1.0 / 5040.0))));
+      c = 1.0 - h2 * (0.5 - h2 * (1.0 / 24.0 - h2 * (1.0 / 720.0 - h2 * (1.0 / 40320.0))));
+    } else {
+      const Real wn = std::sqrt(w2), h = 0.5 * wn * dt;
+      s_over_w = std::sin(h) / wn;
+      c = std::cos(h);
+    }
+    const Vec3 axis = w * s_over_w;
+    const Quat dq(c, axis.x(), axis.y(), axis.z());
     q = dq * q;
   }
-  q.normalize();
+  // Renormalise. |q|^2 stays 1 to round-off (dq is unit), so one Newton step for 1/sqrt(|q|^2) is exact to
+  // round-off (error 3/8 (|q|^2 - 1)^2 < 1e-20) and needs neither a square root nor a division.
+  const Real n2 = q.squaredNorm();
+  if (std::abs(n2 - 1.0) < 1e-10) q.coeffs() *= 1.5 - 0.5 * n2;
+  else q.normalize();
 }
 
 }  // namespace

@@ -80,6 +80,7 @@ struct Simulation::Impl {
 
   // per sphere
   std::vector<Vec3> sF, sT, x_build;
+  std::vector<std::uint8_t> lone;  // the sphere is its body's only sphere, at the COM (sphere centre = body x)
   std::vector<int> ccount;
   // contact slots: [0, P) sphere pairs sorted by (i, j); [P, P + W) wall candidates, grouped by wall, each group
   // sorted by (sphere, feature)
@@ -89,7 +90,8 @@ struct Simulation::Impl {
   std::vector<WallContactGeom> wg;
   std::vector<Real> hist;
   std::vector<Vec3> oF, oTi, oTj;
-  std::vector<std::uint8_t> touch;
+  std::vector<std::uint8_t> touch;  // 1 touching; 0 not touching and history zero; 2 not evaluated since the rebuild
+  std::vector<std::size_t> wall_cut;  // scratch of compute_forces (no allocation in the step loop)
   std::vector<Index> csr_start, csr_e;  // csr_e: slot * 2 + role (0: sphere is i, 1: sphere is j)
   std::vector<Real> wall_travel;
   bool need_rebuild = true;
@@ -113,7 +115,11 @@ struct Simulation::Impl {
 
   void prepare_shapes();
   void compute_time_step();
-  void update_spheres();
+  // Sphere centres from the bodies. With measure = true it also records the largest squared displacement since the
+  // last neighbour build (fused with the rebuild check of the next compute_forces: one pass, one parallel region).
+  void update_spheres(bool measure = false);
+  Real disp2 = 0;
+  bool disp_valid = false;
   void compute_forces(Real t_force);
   bool check_rebuild();
   void rebuild();
@@ -198,31 +204,48 @@ void Simulation::Impl::compute_time_step() {
 
 // ------------------------------------------------------------------------------------------------ state
 
-void Simulation::Impl::update_spheres() {
+void Simulation::Impl::update_spheres(bool measure) {
   auto& b = st.bodies;
   auto& sp = st.spheres;
   const std::size_t nb = b.size();
-#pragma omp parallel for schedule(static) num_threads(nt(nb))
+  measure = measure && !need_rebuild && x_build.size() == sp.size();
+  Real m2 = 0;
+#pragma omp parallel for schedule(static) num_threads(nt(nb)) reduction(max : m2)
   for (std::size_t k = 0; k < nb; ++k) {
     const Index f = b.first_sphere[k], n = b.n_spheres[k];
-    if (n == 1 && sp.offset[static_cast<std::size_t>(f)].isZero(0)) {
-      sp.x[static_cast<std::size_t>(f)] = b.x[k];
+    const std::size_t f0 = static_cast<std::size_t>(f);
+    if (n == 1 && lone[f0]) {
+      sp.x[f0] = b.x[k];
+      if (measure) m2 = std::max(m2, (sp.x[f0] - x_build[f0]).squaredNorm());
       continue;
     }
     const Mat3 R = b.q[k].toRotationMatrix();
-    for (Index i = f; i < f + n; ++i) sp.x[static_cast<std::size_t>(i)] = b.x[k] + R * sp.offset[static_cast<std::size_t>(i)];
+    for (Index i = f; i < f + n; ++i) {
+      const std::size_t ii = static_cast<std::size_t>(i);
+      sp.x[ii] = b.x[k] + R * sp.offset[ii];
+      if (measure) m2 = std::max(m2, (sp.x[ii] - x_build[ii]).squaredNorm());
+    }
   }
+  disp2 = m2;
+  disp_valid = measure;
 }
 
 // ------------------------------------------------------------------------------------------------ neighbours
 
 bool Simulation::Impl::check_rebuild() {
-  if (need_rebuild) return true;
-  const auto& x = st.spheres.x;
-  const std::size_t n = x.size();
-  Real m2 = 0;
+  if (need_rebuild) {
+    disp_valid = false;
+    return true;
+  }
+  Real m2 = disp2;
+  if (!disp_valid) {
+    const auto& x = st.spheres.x;
+    const std::size_t n = x.size();
+    m2 = 0;
 #pragma omp parallel for schedule(static) reduction(max : m2) num_threads(nt(n))
-  for (std::size_t i = 0; i < n; ++i) m2 = std::max(m2, (x[i] - x_build[i]).squaredNorm());
+    for (std::size_t i = 0; i < n; ++i) m2 = std::max(m2, (x[i] - x_build[i]).squaredNorm());
+  }
+  disp_valid = false;
   const Real d = std::sqrt(m2);
   Real wt = 0;
   for (std::size_t w = 0; w < wall_ptrs.size(); ++w) {
@@ -305,11 +328,13 @@ void Simulation::Impl::rebuild() {
     for (auto& b : block_pairs) total += b.size();
     npi.reserve(total);
     npj.reserve(total);
-    for (auto& b : block_pairs)
+    for (auto& b : block_pairs) {
       for (auto& pr : b) {
         npi.push_back(pr.first);
         npj.push_back(pr.second);
       }
+      std::vector<std::pair<Index, Index>>().swap(b);  // release: lowers the peak memory of the next rebuild
+    }
   }
   // wall candidates
   std::vector<WallCandidate> nwc;
@@ -361,7 +386,7 @@ void Simulation::Impl::rebuild() {
   oF.resize(NS);
   oTi.resize(NS);
   oTj.resize(NS);
-  touch.assign(NS, 0);
+  touch.assign(NS, 2);
   wg.resize(wc.size());
   // per-sphere CSR lists of (slot, role), in slot order
   csr_start.assign(n + 1, 0);
@@ -405,16 +430,33 @@ void Simulation::Impl::process_chunk(std::size_t begin, std::size_t end, Scratch
       const Real rs = ri + rj;
       const Real d2 = d.squaredNorm();
       if (d2 >= rs * rs || d2 == 0) {
-        touch[k] = 0;
-        if (h) std::fill_n(hist.begin() + static_cast<std::ptrdiff_t>(k * h), h, 0.0);
+        if (touch[k]) {  // history is already zero when the slot was not touching at the last evaluation
+          touch[k] = 0;
+          if (h) std::fill_n(hist.begin() + static_cast<std::ptrdiff_t>(k * h), h, 0.0);
+        }
         continue;
       }
       const Real dist = std::sqrt(d2);
-      c.n = d / dist;
+      c.n = d * (1.0 / dist);
       c.overlap = rs - dist;
       const std::size_t bi = static_cast<std::size_t>(sp.body[i]), bj = static_cast<std::size_t>(sp.body[j]);
-      const Vec3 pci = sp.x[i] - (ri - 0.5 * c.overlap) * c.n - b.x[bi];
-      const Vec3 pcj = sp.x[j] + (rj - 0.5 * c.overlap) * c.n - b.x[bj];
+      // lever arms from the body COM to the contact point; for a lone sphere (centre = COM) exactly -c_i n / +c_j n
+      const Real ci = ri - 0.5 * c.overlap, cj = rj - 0.5 * c.overlap;
+      Vec3 pci, pcj;
+      if (lone[i]) {
+        pci = -ci * c.n;
+        c.arm_i = std::abs(ci);
+      } else {
+        pci = sp.x[i] - ci * c.n - b.x[bi];
+        c.arm_i = pci.norm();
+      }
+      if (lone[j]) {
+        pcj = cj * c.n;
+        c.arm_j = std::abs(cj);
+      } else {
+        pcj = sp.x[j] + cj * c.n - b.x[bj];
+        c.arm_j = pcj.norm();
+      }
       c.v_rel = (b.v[bi] + b.omega[bi].cross(pci)) - (b.v[bj] + b.omega[bj].cross(pcj));
       c.omega_i = b.omega[bi];
       c.omega_j = b.omega[bj];
@@ -422,16 +464,16 @@ void Simulation::Impl::process_chunk(std::size_t begin, std::size_t end, Scratch
       c.r_j = rj;
       c.r_eff = ri * rj / rs;
       c.m_eff = b.mass[bi] * b.mass[bj] / (b.mass[bi] + b.mass[bj]);
-      c.arm_i = pci.norm();
-      c.arm_j = pcj.norm();
       c.pair = sp.material[i] * nm + sp.material[j];
       c.wall = false;
     } else {
       const std::size_t w = k - np;
       const WallContactGeom& g = wg[w];
       if (!g.touching) {
-        touch[k] = 0;
-        if (h) std::fill_n(hist.begin() + static_cast<std::ptrdiff_t>(k * h), h, 0.0);
+        if (touch[k]) {
+          touch[k] = 0;
+          if (h) std::fill_n(hist.begin() + static_cast<std::ptrdiff_t>(k * h), h, 0.0);
+        }
         continue;
       }
       const std::size_t i = static_cast<std::size_t>(wc[w].sphere);
@@ -439,7 +481,15 @@ void Simulation::Impl::process_chunk(std::size_t begin, std::size_t end, Scratch
       const Real ri = sp.radius[i];
       c.n = g.n;
       c.overlap = g.overlap;
-      const Vec3 pci = sp.x[i] - (ri - 0.5 * g.overlap) * g.n - b.x[bi];
+      const Real ci = ri - 0.5 * g.overlap;
+      Vec3 pci;
+      if (lone[i]) {
+        pci = -ci * g.n;
+        c.arm_i = std::abs(ci);
+      } else {
+        pci = sp.x[i] - ci * g.n - b.x[bi];
+        c.arm_i = pci.norm();
+      }
       c.v_rel = b.v[bi] + b.omega[bi].cross(pci) - g.wall_velocity;
       c.omega_i = b.omega[bi];
       c.omega_j.setZero();
@@ -447,7 +497,6 @@ void Simulation::Impl::process_chunk(std::size_t begin, std::size_t end, Scratch
       c.r_j = 0;
       c.r_eff = ri;
       c.m_eff = b.mass[bi];
-      c.arm_i = pci.norm();
       c.arm_j = 0;
       // wall index: find the group of slot w (few walls: linear scan)
       std::size_t wi = 0;
@@ -495,7 +544,8 @@ void Simulation::Impl::compute_forces(Real t_force) {
     const std::size_t wb = wall_begin[w], we = wall_begin[w + 1];
     if (we == wb) continue;
     const std::size_t pieces = std::max<std::size_t>(1, std::min<std::size_t>(static_cast<std::size_t>(threads) * 4, (we - wb) / 512 + 1));
-    std::vector<std::size_t> cut(pieces + 1);
+    std::vector<std::size_t>& cut = wall_cut;
+    cut.resize(pieces + 1);
     cut[0] = wb;
     cut[pieces] = we;
     for (std::size_t q = 1; q < pieces; ++q) {
@@ -519,47 +569,44 @@ void Simulation::Impl::compute_forces(Real t_force) {
   const std::size_t nchunks = (ns + cs - 1) / cs;
 #pragma omp parallel for schedule(dynamic) num_threads(nchunks > 1 ? threads : 1)
   for (std::size_t c = 0; c < nchunks; ++c) process_chunk(c * cs, std::min(ns, (c + 1) * cs), scratch[static_cast<std::size_t>(thread_id())], ctx);
-  // fixed-order reduction: spheres, then bodies
-  const std::size_t n = sp.size();
+  // fixed-order reduction, fused over bodies: each sphere sums its CSR list in order (F, torque), then its body sums
+  // its spheres in order (F + m g, T + (x_s - x_com) x F_s). The same sums in the same order as two separate passes.
   const std::size_t np = P();
+  const std::size_t nb = b.size();
+  const Vec3 g = s.gravity;
   long long cpp = 0, cpw = 0;
-#pragma omp parallel for schedule(static) num_threads(nt(n)) reduction(+ : cpp, cpw)
-  for (std::size_t i = 0; i < n; ++i) {
-    Vec3 F = Vec3::Zero(), T = Vec3::Zero();
-    int cnt = 0;
-    for (Index q = csr_start[i]; q < csr_start[i + 1]; ++q) {
-      const Index e = csr_e[static_cast<std::size_t>(q)];
-      const std::size_t k = static_cast<std::size_t>(e >> 1);
-      if (!touch[k]) continue;
-      ++cnt;
-      if ((e & 1) == 0) {
-        F += oF[k];
-        T += oTi[k];
-        if (k < np) ++cpp; else ++cpw;
-      } else {
-        F -= oF[k];
-        T += oTj[k];
+#pragma omp parallel for schedule(static) num_threads(nt(nb)) reduction(+ : cpp, cpw)
+  for (std::size_t kb = 0; kb < nb; ++kb) {
+    const std::size_t f = static_cast<std::size_t>(b.first_sphere[kb]), fe = f + static_cast<std::size_t>(b.n_spheres[kb]);
+    Vec3 FB = b.mass[kb] * g, TB = Vec3::Zero();
+    for (std::size_t i = f; i < fe; ++i) {
+      Vec3 F = Vec3::Zero(), T = Vec3::Zero();
+      int cnt = 0;
+      for (Index q = csr_start[i]; q < csr_start[i + 1]; ++q) {
+        const Index e = csr_e[static_cast<std::size_t>(q)];
+        const std::size_t k = static_cast<std::size_t>(e >> 1);
+        if (touch[k] != 1) continue;
+        ++cnt;
+        if ((e & 1) == 0) {
+          F += oF[k];
+          T += oTi[k];
+          if (k < np) ++cpp; else ++cpw;
+        } else {
+          F -= oF[k];
+          T += oTj[k];
+        }
       }
+      sF[i] = F;
+      sT[i] = T;
+      ccount[i] = cnt;
+      FB += F;
+      TB += T + (sp.x[i] - b.x[kb]).cross(F);
     }
-    sF[i] = F;
-    sT[i] = T;
-    ccount[i] = cnt;
+    b.force[kb] = FB;
+    b.torque[kb] = TB;
   }
   n_pp = cpp;
   n_pw = cpw;
-  const std::size_t nb = b.size();
-  const Vec3 g = s.gravity;
-#pragma omp parallel for schedule(static) num_threads(nt(nb))
-  for (std::size_t k = 0; k < nb; ++k) {
-    const std::size_t f = static_cast<std::size_t>(b.first_sphere[k]), e = f + static_cast<std::size_t>(b.n_spheres[k]);
-    Vec3 F = b.mass[k] * g, T = Vec3::Zero();
-    for (std::size_t i = f; i < e; ++i) {
-      F += sF[i];
-      T += sT[i] + (sp.x[i] - b.x[k]).cross(sF[i]);
-    }
-    b.force[k] = F;
-    b.torque[k] = T;
-  }
 }
 
 void Simulation::Impl::fill_view() const {
@@ -701,6 +748,7 @@ Index Simulation::add_body(Index shape, const Vec3& x, const Quat& q, const Vec3
     sp.radius.push_back(e.shape.radii[k]);
     sp.body.push_back(id);
     sp.material.push_back(e.material);
+    m.lone.push_back(e.shape.radii.size() == 1 && e.shape.offsets[k].isZero(0) ? 1 : 0);
     if (m.ins_hash_n + 1 == sp.size() && m.ins_hash_step == m.step) {
       m.ins_hash[m.hash_key(sp.x.back())].push_back(static_cast<Index>(sp.size() - 1));
       m.ins_hash_n = sp.size();
@@ -752,7 +800,7 @@ void Simulation::step() {
   ThreadGuard guard(m.nt(m.st.bodies.size()));
   m.s.integrator->pre_force(m.st.bodies, m.dt);
   const Real t_force = m.second_order ? m.time + m.dt : m.time;
-  m.update_spheres();
+  m.update_spheres(true);
   m.compute_forces(t_force);
   m.s.integrator->post_force(m.st.bodies, m.dt);
   m.update_spheres();
@@ -771,6 +819,12 @@ void Simulation::step() {
 
 void Simulation::steps(long long n) {
   for (long long k = 0; k < n; ++k) step();
+}
+
+void Simulation::rebuild_neighbours() {
+  Impl& m = *p_;
+  m.update_spheres();
+  m.rebuild();
 }
 
 void Simulation::insert_initial() {
@@ -890,7 +944,7 @@ std::vector<ContactRecord> Simulation::contacts() const {
   const std::size_t h = static_cast<std::size_t>(m.H);
   const auto& sp = m.st.spheres;
   for (std::size_t k = 0; k < m.nslots() && k < m.touch.size(); ++k) {
-    if (!m.touch[k]) continue;
+    if (m.touch[k] != 1) continue;
     ContactRecord r;
     if (k < m.P()) {
       r.i = m.pi[k];

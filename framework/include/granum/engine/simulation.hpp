@@ -105,6 +105,9 @@ class GRANUM_API Simulation final : public InsertionTarget {
   // One time step (inserters that are active() insert first).
   void step();
   void steps(long long n);
+  // Rebuilds the neighbour and wall-candidate lists now (sphere positions from the bodies, history carried over as at
+  // any rebuild); for benchmarks and tests. Results stay valid: a rebuild never changes physics.
+  void rebuild_neighbours();
   // Advances `duration` of simulated time from now, calling observers (on_start, every N steps, on_finish) and the
   // progress callback. Throws SimulationError on non-finite state.
   void run();

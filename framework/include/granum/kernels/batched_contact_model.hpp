@@ -53,7 +53,7 @@ struct Compose {
   Pair mix(const MaterialTable& m, const InteractionTable& t, Index a, Index b) const {
     return Pair{normal.mix(m, t, a, b), tangential.mix(m, t, a, b), rolling.mix(m, t, a, b)};
   }
-  inline void eval(const ContactIn& c, ContactOut& o, Real* h, const Pair& p, const StepContext& ctx) const {
+  GRANUM_KERNEL_INLINE void eval(const ContactIn& c, ContactOut& o, Real* h, const Pair& p, const StepContext& ctx) const {
     normal.eval(c, o, h, p.n, ctx);
     tangential.eval(c, o, h + N::kHistory, p.t, ctx);
     rolling.eval(c, o, h + N::kHistory + T::kHistory, p.r, ctx);

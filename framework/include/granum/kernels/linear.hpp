@@ -46,7 +46,7 @@ struct LinearSpringDashpot {
     return p;
   }
 
-  inline void eval(const ContactIn& c, ContactOut& o, Real*, const Pair& p, const StepContext&) const {
+  GRANUM_KERNEL_INLINE void eval(const ContactIn& c, ContactOut& o, Real*, const Pair& p, const StepContext&) const {
     const Real kn = stiffness > 0 ? stiffness : p.k_factor * c.m_eff;
     const Real f_el = kn * c.overlap;
     const Real gamma_n = -2.0 * p.beta * std::sqrt(kn * c.m_eff);
@@ -82,7 +82,7 @@ struct LinearCoulomb {
                 checked_pair(m, t, a, b, static_friction_spec())};
   }
 
-  inline void eval(const ContactIn& c, ContactOut& o, Real* h, const Pair& p, const StepContext& ctx) const {
+  GRANUM_KERNEL_INLINE void eval(const ContactIn& c, ContactOut& o, Real* h, const Pair& p, const StepContext& ctx) const {
     const Vec3& n = c.n;
     const Vec3 vt = c.v_rel - c.v_rel.dot(n) * n;
     Vec3 s(h[0], h[1], h[2]);

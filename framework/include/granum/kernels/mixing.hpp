@@ -10,6 +10,14 @@
 #include "granum/diagnostics.hpp"
 #include "granum/params.hpp"
 
+// Contact-law eval() functions are forced inline into BatchedContactModel's batch loop (GCC otherwise keeps the
+// tangential law out of line: a call per contact and no common subexpressions across the slots).
+#if defined(__GNUC__)
+#define GRANUM_KERNEL_INLINE inline __attribute__((always_inline))
+#else
+#define GRANUM_KERNEL_INLINE inline
+#endif
+
 namespace granum::kernels {
 
 // sqrt(5/6), the EDEM/LIGGGHTS damping prefactor: gamma = -2 sqrt(5/6) beta sqrt(S m*) (>= 0 since beta <= 0).

@@ -33,7 +33,7 @@ struct HertzNormal {
     return Pair{effective_youngs(m[a], m[b]), damping_beta(checked_pair(m, t, a, b, restitution_spec()))};
   }
 
-  inline void eval(const ContactIn& c, ContactOut& o, Real* /*history*/, const Pair& p,
+  GRANUM_KERNEL_INLINE void eval(const ContactIn& c, ContactOut& o, Real* /*history*/, const Pair& p,
                    const StepContext& /*ctx*/) const {
     const Real a = std::sqrt(c.r_eff * c.overlap);
     const Real sn = 2.0 * p.e_star * a;

@@ -26,7 +26,7 @@ struct RollingNone {
   static ParamSchema options() { return {}; }
   static ParamSchema pair_params() { return {}; }
   Pair mix(const MaterialTable&, const InteractionTable&, Index, Index) const { return {}; }
-  inline void eval(const ContactIn&, ContactOut&, Real*, const Pair&, const StepContext&) const {}
+  GRANUM_KERNEL_INLINE void eval(const ContactIn&, ContactOut&, Real*, const Pair&, const StepContext&) const {}
 };
 
 struct RollingCdt {
@@ -55,7 +55,7 @@ struct RollingCdt {
     return Pair{checked_pair(m, t, a, b, rolling_friction_spec())};
   }
 
-  inline void eval(const ContactIn& c, ContactOut& o, Real*, const Pair& p, const StepContext&) const {
+  GRANUM_KERNEL_INLINE void eval(const ContactIn& c, ContactOut& o, Real*, const Pair& p, const StepContext&) const {
     if (p.mu_r == 0) return;
     if (!liggghts) {
       const Real f = p.mu_r * std::abs(o.fn);
@@ -100,7 +100,7 @@ struct RollingEpsd {
     return Pair{checked_pair(m, t, a, b, rolling_friction_spec())};
   }
 
-  inline void eval(const ContactIn& c, ContactOut& o, Real* h, const Pair& p, const StepContext& ctx) const {
+  GRANUM_KERNEL_INLINE void eval(const ContactIn& c, ContactOut& o, Real* h, const Pair& p, const StepContext& ctx) const {
     Vec3 mk(h[0], h[1], h[2]);
     if (p.mu_r == 0) {
       h[0] = h[1] = h[2] = 0;

@@ -39,7 +39,7 @@ struct MindlinNoSlip {
                 checked_pair(m, t, a, b, static_friction_spec())};
   }
 
-  inline void eval(const ContactIn& c, ContactOut& o, Real* h, const Pair& p, const StepContext& ctx) const {
+  GRANUM_KERNEL_INLINE void eval(const ContactIn& c, ContactOut& o, Real* h, const Pair& p, const StepContext& ctx) const {
     const Vec3& n = c.n;
     const Real vn = c.v_rel.dot(n);
     const Vec3 vt = c.v_rel - vn * n;

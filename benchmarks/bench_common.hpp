@@ -1,0 +1,127 @@
+#pragma once
+// Shared set-up of the Granum benchmarks: the drum_spheres workload of issue 7 (matches
+// ../shared/bench/liggghts-drum/: d = 3.5 mm, rho = 1370, G = 1.13e7, nu = 0.22, e = 0.4, mu_s = 0.3, mu_r = 0.3 CDT,
+// walls the same, 150 mm drum at 5 rpm about +y, gravity -z, skin 0.7 mm, dt = 5e-6 s), peak-RSS reading and a
+// bitwise state checksum (to check 1- vs 2-thread identity from the benchmark itself).
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "granum/engine/integrators.hpp"
+#include "granum/engine/simulation.hpp"
+#include "granum/engine/walls/drum.hpp"
+#include "granum/kernels/batched_contact_model.hpp"
+#include "granum/kernels/normal_hertz.hpp"
+#include "granum/kernels/rolling.hpp"
+#include "granum/kernels/tangential_mindlin.hpp"
+
+namespace granum::bench {
+
+using HMCdt = kernels::Compose<kernels::HertzNormal, kernels::MindlinNoSlip, kernels::RollingCdt>;
+
+inline long peak_rss_kib() {
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind("VmHWM:", 0) == 0) return std::stol(line.substr(6));
+  return -1;
+}
+
+inline long current_rss_kib() {
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+  return -1;
+}
+
+// FNV-1a over the raw bytes of body positions, velocities, quaternions and angular momenta.
+inline std::uint64_t state_hash(const ParticleState& st) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&](const void* p, std::size_t n) {
+    const auto* c = static_cast<const unsigned char*>(p);
+    for (std::size_t k = 0; k < n; ++k) h = (h ^ c[k]) * 1099511628211ull;
+  };
+  const auto& b = st.bodies;
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    mix(b.x[k].data(), sizeof(Real) * 3);
+    mix(b.v[k].data(), sizeof(Real) * 3);
+    mix(b.q[k].coeffs().data(), sizeof(Real) * 4);
+    mix(b.L[k].data(), sizeof(Real) * 3);
+  }
+  return h;
+}
+
+struct DrumSpec {
+  Real diameter = 0.150;
+  Real length = 0.050;   // 0.300 for 60 000 spheres (lengthened axially, as the LIGGGHTS deck)
+  Real rpm = 5;
+  Real dt = 5e-6;
+  Real skin = 0.7e-3;
+  int threads = 1;
+  int contact_chunk = 2048;
+};
+
+inline SimulationSetup drum_setup(const DrumSpec& d, std::vector<ShapeLibraryEntry> shapes) {
+  SimulationSetup s;
+  Material m;
+  m.name = "glass";
+  m.shear_modulus = 1.13e7;
+  m.poisson_ratio = 0.22;
+  m.density = 1370;
+  s.materials.add(m);
+  s.interactions = InteractionTable(1);
+  s.interactions.set(0, 0, "restitution", 0.4);
+  s.interactions.set(0, 0, "static_friction", 0.3);
+  s.interactions.set(0, 0, "rolling_friction", 0.3);
+  s.shapes = std::move(shapes);
+  s.contact = own<ContactModel>(std::make_unique<kernels::BatchedContactModel<HMCdt>>());
+  DrumConfig dc;
+  dc.inner_diameter = d.diameter;
+  dc.inner_length = d.length;
+  dc.center = Vec3(0, -0.5 * d.length, 0);  // axis +y through the origin, as the LIGGGHTS deck
+  dc.plate_angle_deg = 90;
+  dc.rpm = d.rpm;
+  s.walls.push_back(own<Wall>(std::make_unique<DrumWall>(dc)));
+  s.integrator = own<Integrator>(std::make_unique<VelocityVerletIntegrator>());
+  s.dt = d.dt;
+  s.gravity = Vec3(0, 0, -9.81);
+  s.threads = d.threads;
+  s.skin = d.skin;
+  s.contact_chunk = d.contact_chunk;
+  return s;
+}
+
+// Jittered cubic lattice from the bottom of the drum up (lowest points first) until n bodies are placed.
+// `spacing` is the lattice pitch, `clear` the clearance to the walls (bounding radius of a body).
+inline std::vector<Vec3> drum_lattice(const DrumSpec& d, std::size_t n, Real spacing, Real clear, std::uint64_t seed) {
+  const Real R = 0.5 * d.diameter - clear;
+  std::vector<Vec3> pts;
+  const int ny = static_cast<int>((d.length - 2 * clear) / spacing) + 1;
+  const int nr = static_cast<int>(R / spacing) + 1;
+  for (int iz = -nr; iz <= nr; ++iz)
+    for (int ix = -nr; ix <= nr; ++ix) {
+      const Real x = ix * spacing, z = iz * spacing;
+      if (x * x + z * z > R * R) continue;
+      for (int iy = 0; iy < ny; ++iy) pts.emplace_back(x, -0.5 * d.length + clear + iy * spacing, z);
+    }
+  std::stable_sort(pts.begin(), pts.end(), [](const Vec3& a, const Vec3& b) { return a.z() < b.z(); });
+  if (pts.size() > n) pts.resize(n);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<Real> u(-0.02 * spacing, 0.02 * spacing);
+  for (auto& p : pts) p += Vec3(u(rng), 0, u(rng));
+  return pts;
+}
+
+inline std::string arg_value(int argc, char** argv, const char* key, const std::string& def) {
+  for (int k = 1; k + 1 < argc; ++k)
+    if (std::strcmp(argv[k], key) == 0) return argv[k + 1];
+  return def;
+}
+
+}  // namespace granum::bench

@@ -1,0 +1,117 @@
+// Kernel micro-benchmarks (Google Benchmark): the fused Hertz-Mindlin + CDT contact kernel (contacts/s), the
+// neighbour rebuild (linked cells + Verlet pairs + wall candidates + history merge + CSR) on a 10 000-sphere drum
+// lattice, and the analytic drum wall (candidate search, exact geometry).
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "bench_common.hpp"
+
+using namespace granum;
+using namespace granum::bench;
+
+namespace {
+
+std::vector<ContactIn> random_contacts(std::size_t n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<Real> u(-1, 1);
+  std::vector<ContactIn> in(n);
+  for (auto& c : in) {
+    c.n = Vec3(u(rng), u(rng), u(rng)).normalized();
+    c.overlap = 1e-5 * (1.5 + u(rng));
+    c.v_rel = Vec3(u(rng), u(rng), u(rng)) * 0.05;
+    c.omega_i = Vec3(u(rng), u(rng), u(rng));
+    c.omega_j = Vec3(u(rng), u(rng), u(rng));
+    c.r_i = c.r_j = 1.75e-3;
+    c.r_eff = 0.875e-3;
+    c.m_eff = 0.5 * 1370 * 4.0 / 3.0 * kPi * 1.75e-3 * 1.75e-3 * 1.75e-3;
+    c.arm_i = c.arm_j = 1.75e-3;
+    c.pair = 0;
+    c.wall = false;
+  }
+  return in;
+}
+
+void BM_ContactKernel(benchmark::State& state) {
+  const std::size_t n = static_cast<std::size_t>(state.range(0));
+  DrumSpec d;
+  SimulationSetup s = drum_setup(d, {});
+  kernels::BatchedContactModel<HMCdt> model;
+  model.prepare(s.materials, s.interactions);
+  const auto in = random_contacts(n, 1);
+  std::vector<ContactOut> out(n);
+  std::vector<Real> hist(n * 3, 0.0);
+  const StepContext ctx{5e-6, 0, 0};
+  for (auto _ : state) {
+    for (auto& o : out) o = ContactOut{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), 0, 0};
+    ContactBatch b;
+    b.in = std::span<const ContactIn>(in.data(), n);
+    b.out = std::span<ContactOut>(out.data(), n);
+    b.history = hist.data();
+    b.history_stride = 3;
+    model.compute(b, ctx);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * n));
+  state.counters["contacts/s"] = benchmark::Counter(static_cast<double>(state.iterations() * n), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_ContactKernel)->Arg(2048)->Arg(65536);
+
+ShapeLibraryEntry sphere(Real r) {
+  ShapeLibraryEntry e;
+  e.generator = "spheres";
+  e.material = 0;
+  e.shape.offsets = {Vec3::Zero()};
+  e.shape.radii = {r};
+  return e;
+}
+
+void BM_NeighbourRebuild(benchmark::State& state) {
+  DrumSpec d;
+  d.threads = static_cast<int>(state.range(0));
+  Simulation sim(drum_setup(d, {sphere(1.75e-3)}));
+  for (const Vec3& p : drum_lattice(d, 10000, 3.52e-3, 1.9e-3, 3)) sim.add_body(0, p, Quat::Identity(), Vec3::Zero());
+  sim.step();
+  for (auto _ : state) sim.rebuild_neighbours();
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * 10000);
+  state.counters["pairs"] = static_cast<double>(sim.n_neighbour_pairs());
+  state.counters["spheres/s"] = benchmark::Counter(static_cast<double>(state.iterations()) * 10000, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_NeighbourRebuild)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+void BM_DrumWall(benchmark::State& state) {
+  DrumSpec d;
+  SphereArrays sp;
+  for (const Vec3& p : drum_lattice(d, 10000, 3.52e-3, 1.9e-3, 3)) {
+    sp.x.push_back(p);
+    sp.offset.push_back(Vec3::Zero());
+    sp.radius.push_back(1.75e-3);
+    sp.body.push_back(static_cast<Index>(sp.body.size()));
+    sp.material.push_back(0);
+  }
+  DrumConfig dc;
+  dc.center = Vec3(0, -0.025, 0);
+  dc.rpm = 5;
+  DrumWall w(dc);
+  w.set_time(1);
+  std::vector<WallCandidate> cand;
+  w.find_candidates(sp, 0.7e-3, cand);
+  std::vector<WallContactGeom> g(cand.size());
+  const bool eval_only = state.range(0) == 1;
+  for (auto _ : state) {
+    if (!eval_only) {
+      cand.clear();
+      w.find_candidates(sp, 0.7e-3, cand);
+    }
+    w.evaluate(sp, cand, g);
+    benchmark::DoNotOptimize(g.data());
+  }
+  state.counters["candidates"] = static_cast<double>(cand.size());
+  state.counters["wall contacts/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * cand.size()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_DrumWall)->Arg(0)->Arg(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();
