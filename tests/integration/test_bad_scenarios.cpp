@@ -2,6 +2,7 @@
 // code 2, each `# expect:` fragment in the message, the location `file:LINE:` of the line marked `# <-- error`, and
 // `granum run` must leave no output folder behind.
 #include <catch2/catch.hpp>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -20,12 +21,18 @@ struct Outcome {
 };
 
 Outcome run_cli(const std::string& args) {
-  const fs::path err = fs::temp_directory_path() / "granum_bad_scenario_stderr.txt";
+  // One file per call and process: ctest runs test cases of this executable in parallel.
+  static int counter = 0;
+  const fs::path err = fs::temp_directory_path() /
+                       ("granum_bad_scenario_stderr_" + std::to_string(::getpid()) + "_" + std::to_string(++counter) + ".txt");
   const std::string cmd = std::string(GRANUM_EXE) + " " + args + " >/dev/null 2>" + err.string();
   const int rc = std::system(cmd.c_str());
-  std::ifstream in(err);
   std::stringstream ss;
-  ss << in.rdbuf();
+  {
+    std::ifstream in(err);
+    ss << in.rdbuf();
+  }
+  fs::remove(err);
   return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, ss.str()};
 }
 
@@ -80,7 +87,7 @@ TEST_CASE("every malformed scenario is refused with its message, its location an
 }
 
 TEST_CASE("a refused run writes nothing: no output folder is created", "[scenario][bad]") {
-  const fs::path out = fs::temp_directory_path() / "granum_bad_scenario_run_out";
+  const fs::path out = fs::temp_directory_path() / ("granum_bad_scenario_run_out_" + std::to_string(::getpid()));
   fs::remove_all(out);
   const fs::path f = fs::path(GRANUM_TEST_DATA_DIR) / "bad_scenarios" / "28_many_errors.toml";
   const Outcome o = run_cli("run " + f.string() + " --output " + out.string());
