@@ -7,6 +7,8 @@
 #include <sstream>
 
 #include "granum/io/json_file.hpp"
+#include <unistd.h>
+
 #include "granum/study/study_cli.hpp"
 
 using granum::study::run_study_cli;
@@ -15,7 +17,8 @@ namespace fs = std::filesystem;
 namespace {
 const std::string kPaper = std::string(GRANUM_SHARED_DIR) + "/data/paper/";
 fs::path temp_dir() {
-  const fs::path d = fs::temp_directory_path() / "granum_study_cli_test";
+  // Per process: ctest runs the test cases of this executable in parallel, each in its own process.
+  const fs::path d = fs::temp_directory_path() / ("granum_study_cli_test_" + std::to_string(::getpid()));
   fs::create_directories(d);
   return d;
 }
