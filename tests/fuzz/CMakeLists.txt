@@ -1,0 +1,41 @@
+# libFuzzer targets (issue 8). Built by scripts/fuzz.sh, which configures the whole project with clang++-14 in
+# build-fuzz and includes tests/fuzz/fuzz_hook.cmake right after project(): that file adds
+# -fsanitize=fuzzer-no-link,address,undefined to every target (framework and plugins: coverage and sanitizers
+# everywhere) and includes this file at the end of the top-level CMakeLists.txt (as an include, so paths are
+# taken from CMAKE_CURRENT_LIST_DIR; add_subdirectory() would work the same). Used any other way (e.g. with g++),
+# this folder adds nothing.
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT GRANUM_FUZZ)
+  return()
+endif()
+
+set(fuzz_link -fsanitize=fuzzer,address,undefined)
+set(fuzz_dir "${CMAKE_CURRENT_LIST_DIR}")
+
+# STL and CSV readers: linked against their module alone (small, fast to build).
+add_executable(fuzz_stl ${fuzz_dir}/fuzz_stl.cpp)
+set_target_properties(fuzz_stl PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/fuzz")
+target_link_libraries(fuzz_stl PRIVATE granum_geometry)
+target_link_options(fuzz_stl PRIVATE ${fuzz_link})
+
+add_executable(fuzz_csv ${fuzz_dir}/fuzz_csv.cpp)
+set_target_properties(fuzz_csv PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/fuzz")
+target_link_libraries(fuzz_csv PRIVATE granum_io)
+target_link_options(fuzz_csv PRIVATE ${fuzz_link})
+
+# Scenario loader: libgranum.so and the real plugins, loaded from this build's plugin folder.
+add_executable(fuzz_scenario ${fuzz_dir}/fuzz_scenario.cpp)
+set_target_properties(fuzz_scenario PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/fuzz")
+target_link_libraries(fuzz_scenario PRIVATE granum)
+target_link_options(fuzz_scenario PRIVATE ${fuzz_link})
+target_compile_definitions(fuzz_scenario PRIVATE GRANUM_FUZZ_PLUGIN_DIR="${GRANUM_BUILD_PLUGIN_DIR}"
+                                                 GRANUM_FUZZ_SHARE_DIR="${CMAKE_SOURCE_DIR}/share")
+get_property(fuzz_plugin_targets GLOBAL PROPERTY GRANUM_PLUGIN_TARGETS)
+if(fuzz_plugin_targets)
+  add_dependencies(fuzz_scenario ${fuzz_plugin_targets})
+  # Clang links the sanitizer and fuzzer runtimes into executables only: a plugin MODULE gets the __asan_* and
+  # __sanitizer_cov_* symbols from the executable that dlopens it. GranumPlugin.cmake links plugins with
+  # -Wl,--no-undefined, which would refuse those symbols; `-z undefs` (later on the line) lifts it for this build.
+  foreach(t ${fuzz_plugin_targets})
+    target_link_options(${t} PRIVATE -Wl,-z,undefs)
+  endforeach()
+endif()

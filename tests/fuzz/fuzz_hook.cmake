@@ -1,0 +1,14 @@
+# Included by scripts/fuzz.sh through -DCMAKE_PROJECT_Granum_INCLUDE=…/tests/fuzz/fuzz_hook.cmake, i.e. right after
+# project(Granum): instruments every target for libFuzzer + ASan + UBSan and adds tests/fuzz at the end of the
+# top-level directory (when the framework and plugin targets exist). Nothing in the normal build includes it.
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "tests/fuzz needs clang (scripts/fuzz.sh uses clang++-14); got ${CMAKE_CXX_COMPILER_ID}")
+endif()
+set(GRANUM_FUZZ ON)
+add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                    -fno-omit-frame-pointer -g)
+add_link_options(-fsanitize=address,undefined)
+# (add_subdirectory is not allowed in deferred calls: the target file is included instead.)
+# DEFER evaluates its arguments when it runs, so the path is expanded now through EVAL.
+set(granum_fuzz_targets_file "${CMAKE_CURRENT_LIST_DIR}/CMakeLists.txt")
+cmake_language(EVAL CODE "cmake_language(DEFER CALL include [[${granum_fuzz_targets_file}]])")
