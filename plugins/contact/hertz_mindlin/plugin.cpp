@@ -15,12 +15,6 @@ using namespace granum::kernels;
 
 void read(const ParamTable& p, HertzNormal& n) { n.limit_force = p.boolean("limit_force"); }
 void read(const ParamTable& p, MindlinNoSlip& t) { t.damping = p.boolean("tangential_damping"); }
-void read(const ParamTable& p, RollingCdt& r) {
-  r.lever_radius = p.string("lever") == "radius";
-  r.liggghts = p.string("semantics") == "liggghts";
-}
-void read(const ParamTable& p, RollingEpsd& r) { r.eta = p.real("rolling_damping"); }
-void read(const ParamTable&, RollingNone&) {}
 
 template <class Law>
 std::unique_ptr<ContactModel> make_slot(const ParamTable& p, const BuildContext&) {

@@ -23,12 +23,6 @@ void read(const ParamTable& p, LinearCoulomb& t) {
   t.ratio = p.real("stiffness_ratio");
   t.damping = p.boolean("tangential_damping");
 }
-void read(const ParamTable& p, RollingCdt& r) {
-  r.lever_radius = p.string("lever") == "radius";
-  r.liggghts = p.string("semantics") == "liggghts";
-}
-void read(const ParamTable& p, RollingEpsd& r) { r.eta = p.real("rolling_damping"); }
-void read(const ParamTable&, RollingNone&) {}
 
 template <class Law>
 std::unique_ptr<ContactModel> make_slot(const ParamTable& p, const BuildContext&) {

@@ -131,4 +131,13 @@ struct RollingEpsd {
   }
 };
 
+// Reads each rolling law's table options (declared in its options()), so every preset that offers a rolling
+// slot parses them the same way.
+inline void read(const ParamTable& p, RollingCdt& r) {
+  r.lever_radius = p.string("lever") == "radius";
+  r.liggghts = p.string("semantics") == "liggghts";
+}
+inline void read(const ParamTable& p, RollingEpsd& r) { r.eta = p.real("rolling_damping"); }
+inline void read(const ParamTable&, RollingNone&) {}
+
 }  // namespace granum::kernels
