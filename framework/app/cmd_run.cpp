@@ -5,13 +5,17 @@
 #include <spdlog/sinks/basic_file_sink.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <sstream>
 
 #include "cli_common.hpp"
 #include "granum/core/atomic_file.hpp"
+#include "granum/engine/checkpoint.hpp"
 #include "granum/engine/simulation.hpp"
+#include "granum/version.hpp"
 #include "granum/scenario/builder.hpp"
 
 namespace granum::cli {
@@ -23,6 +27,7 @@ namespace {
 void run_usage() {
   fmt::print(stderr,
              "usage: granum run SCENARIO [--set key=value]... [--output DIR] [--force] [--threads N]\n"
+             "       granum run --restart CHECKPOINT [--output DIR] [--force] [--threads N]\n"
              "       granum check SCENARIO [--set key=value]...\n");
 }
 
@@ -32,12 +37,81 @@ std::string fmt_duration(double s) {
   return t >= 3600 ? fmt::format("{}h{:02}m", t / 3600, (t / 60) % 60) : fmt::format("{}m{:02}s", t / 60, t % 60);
 }
 
+SimulationSetup make_setup(const Scenario& sc, BuiltScenario& built) {
+  SimulationSetup setup;
+  setup.materials = sc.materials;
+  setup.interactions = sc.interactions;
+  setup.shapes = std::move(built.shapes);
+  setup.contact = std::move(built.contact);
+  setup.walls = std::move(built.walls);
+  setup.wall_names = std::move(built.wall_names);
+  setup.integrator = std::move(built.integrator);
+  setup.observers = std::move(built.observers);
+  setup.observer_names = std::move(built.observer_names);
+  setup.inserters = std::move(built.inserters);
+  setup.inserter_names = std::move(built.inserter_names);
+  if (sc.dt.rayleigh) {
+    setup.dt_rayleigh_fraction = sc.dt.value;
+  } else {
+    setup.dt = sc.dt.value;
+  }
+  setup.duration = sc.simulation.real("duration");
+  setup.gravity = sc.simulation.vec3("gravity");
+  setup.seed = static_cast<std::uint64_t>(sc.simulation.integer("seed"));
+  setup.threads = static_cast<int>(sc.simulation.integer("threads"));
+  setup.skin = sc.simulation.real("skin");
+  setup.cell_size = sc.simulation.real("cell_size");
+  setup.progress_interval_s = sc.simulation.real("progress_interval");
+  setup.checks.every = sc.checks.integer("every");
+  setup.checks.max_overlap_fraction = sc.checks.real("max_overlap_fraction");
+  setup.checks.energy_jump = sc.checks.real("energy_jump");
+  setup.checks.domain_margin = sc.checks.real("domain_margin");
+  setup.checkpoint_interval = sc.checkpoint.real("interval");
+  return setup;
+}
+
+// The resolved scenario without comment lines (they name the file as typed, which may differ on restart).
+std::string without_comments(const std::string& text) {
+  std::string out, line;
+  std::istringstream in(text);
+  while (std::getline(in, line))
+    if (line.rfind('#', 0) != 0) out += line + "\n";
+  return out;
+}
+
+// Writes checkpoints into `dir`, keeping the newest `keep`; remembers the last one for error messages.
+struct CheckpointWriter {
+  fs::path dir;
+  int keep = 2;
+  CheckpointHeader header;
+  spdlog::logger* log = nullptr;
+  std::vector<fs::path> written;
+
+  void operator()(const Simulation& sim) {
+    header.step = sim.step_count();
+    header.time = sim.time();
+    const fs::path file = dir / fmt::format("step_{:012d}.gck", sim.step_count());
+    const auto t0 = std::chrono::steady_clock::now();
+    write_checkpoint(file, header, sim);
+    written.push_back(file);
+    while (written.size() > static_cast<std::size_t>(keep)) {
+      std::error_code ec;
+      fs::remove(written.front(), ec);
+      written.erase(written.begin());
+    }
+    if (log)
+      log->info("checkpoint {} (t = {:.4f} s, {:.1f} MB, {:.2f} s)", file.string(), sim.time(),
+                static_cast<double>(fs::file_size(file)) / 1e6,
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+};
+
 }  // namespace
 
 int cmd_run(Args& a, bool check_only, spdlog::logger& log) {
   std::string scenario;
   std::vector<Override> overrides;
-  std::string output;
+  std::string output, restart;
   bool force = false;
   int threads = -1;
   while (!a.done()) {
@@ -52,6 +126,8 @@ int cmd_run(Args& a, bool check_only, spdlog::logger& log) {
       overrides.push_back(parse_override(s.substr(6)));
     } else if (s == "--output" || s == "-o") {
       output = value("--output");
+    } else if (s == "--restart" && !check_only) {
+      restart = value("--restart");
     } else if (s == "--force") {
       force = true;
     } else if (s == "--threads") {
@@ -73,22 +149,48 @@ int cmd_run(Args& a, bool check_only, spdlog::logger& log) {
       return kBadInput;
     }
   }
+  CheckpointFile ck;
+  if (!restart.empty()) {
+    if (!scenario.empty() || !overrides.empty()) {
+      fmt::print(stderr, "error: --restart continues the checkpoint's own scenario and overrides; give neither a "
+                         "scenario nor --set (only --output, --force and --threads)\n");
+      return kBadInput;
+    }
+    try {
+      ck = read_checkpoint(restart);
+    } catch (const CheckpointError& e) {
+      fmt::print(stderr, "error: {}\n", e.what());
+      return kBadInput;
+    }
+    scenario = ck.header.scenario;
+    for (const auto& o : ck.header.overrides) overrides.push_back(parse_override(o));
+  }
   if (scenario.empty()) {
     run_usage();
     return kBadInput;
   }
-  if (threads >= 0) overrides.push_back({"simulation.threads", std::to_string(threads)});
+  // threads never change results; on restart they are set after the scenario comparison
+  if (threads >= 0 && restart.empty()) overrides.push_back({"simulation.threads", std::to_string(threads)});
 
   auto rt = make_runtime();
   Scenario sc = load_scenario(scenario, overrides, *rt);
+  if (!restart.empty() && without_comments(sc.resolved_toml()) != without_comments(ck.header.resolved_scenario)) {
+    fmt::print(stderr,
+               "error: {}: the scenario '{}' (or a file it extends or a plugin default) changed since the checkpoint "
+               "was written; the run cannot continue bit for bit. The checkpoint's scenario is in {}\n",
+               restart, scenario, (fs::path(ck.header.run_dir) / "scenario.resolved.toml").string());
+    return kBadInput;
+  }
   BuiltScenario built = build_scenario(sc, *rt, &log);
 
   fs::path out_dir;
   if (!check_only) {
-    out_dir = output.empty() ? fs::path("granum_run_" + fs::path(scenario).stem().string()) : fs::path(output);
-    std::error_code ec;
-    if (fs::exists(out_dir, ec) && !fs::is_empty(out_dir, ec)) {
-      if (!force) {
+    if (!restart.empty() && output.empty()) {
+      out_dir = ck.header.run_dir;  // continue in the run's own folder
+    } else {
+      out_dir = output.empty() ? fs::path("granum_run_" + fs::path(scenario).stem().string()) : fs::path(output);
+      std::error_code ec;
+      if (fs::exists(out_dir, ec) && !fs::is_empty(out_dir, ec) && !force) {
         fmt::print(stderr,
                    "error: output folder '{}' is not empty; choose another with --output or overwrite with --force\n",
                    out_dir.string());
@@ -97,29 +199,8 @@ int cmd_run(Args& a, bool check_only, spdlog::logger& log) {
     }
   }
 
-  SimulationSetup setup;
-  setup.materials = sc.materials;
-  setup.interactions = sc.interactions;
-  setup.shapes = std::move(built.shapes);
-  setup.contact = std::move(built.contact);
-  setup.walls = std::move(built.walls);
-  setup.wall_names = std::move(built.wall_names);
-  setup.integrator = std::move(built.integrator);
-  setup.observers = std::move(built.observers);
-  setup.observer_names = std::move(built.observer_names);
-  setup.inserters = std::move(built.inserters);
-  if (sc.dt.rayleigh) {
-    setup.dt_rayleigh_fraction = sc.dt.value;
-  } else {
-    setup.dt = sc.dt.value;
-  }
-  setup.duration = sc.simulation.real("duration");
-  setup.gravity = sc.simulation.vec3("gravity");
-  setup.seed = static_cast<std::uint64_t>(sc.simulation.integer("seed"));
-  setup.threads = static_cast<int>(sc.simulation.integer("threads"));
-  setup.skin = sc.simulation.real("skin");
-  setup.cell_size = sc.simulation.real("cell_size");
-  setup.progress_interval_s = sc.simulation.real("progress_interval");
+  SimulationSetup setup = make_setup(sc, built);
+  if (threads >= 0) setup.threads = threads;
 
   if (check_only) {
     setup.log = &log;
@@ -131,11 +212,17 @@ int cmd_run(Args& a, bool check_only, spdlog::logger& log) {
   }
 
   fs::create_directories(out_dir);
-  write_file_atomically(out_dir / "scenario.resolved.toml", sc.resolved_toml());
-  // Log to the terminal and to the run folder.
-  auto file_sink = std::make_shared<spdlog::sinks::basic_file_sink_mt>((out_dir / "granum.log").string(), true);
+  if (restart.empty() || !fs::exists(out_dir / "scenario.resolved.toml"))
+    write_file_atomically(out_dir / "scenario.resolved.toml", sc.resolved_toml());
+  // Log to the terminal and to the run folder (appended to on restart).
+  auto file_sink = std::make_shared<spdlog::sinks::basic_file_sink_mt>((out_dir / "granum.log").string(),
+                                                                       restart.empty());
   log.sinks().push_back(file_sink);
-  log.info("granum run {} -> {}", scenario, out_dir.string());
+  if (restart.empty())
+    log.info("granum run {} -> {}", scenario, out_dir.string());
+  else
+    log.info("granum run --restart {} (step {}, t = {:.4f} s) -> {}", restart, ck.header.step, ck.header.time,
+             out_dir.string());
   setup.log = &log;
   setup.output_dir = out_dir;
   const bool tty = ::isatty(STDERR_FILENO) != 0;
@@ -150,12 +237,50 @@ int cmd_run(Args& a, bool check_only, spdlog::logger& log) {
       log.info("{}", line);
     }
   };
+  auto writer = std::make_shared<CheckpointWriter>();
+  if (setup.checkpoint_interval > 0) {
+    writer->dir = out_dir / sc.checkpoint.string("directory");
+    writer->keep = static_cast<int>(sc.checkpoint.integer("keep"));
+    writer->log = &log;
+    writer->header.granum_version = GRANUM_VERSION_STRING;
+    writer->header.run_dir = fs::absolute(out_dir).lexically_normal().string();
+    writer->header.scenario = fs::absolute(scenario).lexically_normal().string();
+    for (const auto& o : overrides) writer->header.overrides.push_back(o.key + "=" + o.value);
+    writer->header.resolved_scenario = sc.resolved_toml();
+    fs::create_directories(writer->dir);
+    if (!restart.empty()) {  // the checkpoints already there count against `keep`
+      for (const auto& e : fs::directory_iterator(writer->dir))
+        if (e.path().extension() == ".gck" && e.path().filename().string() <= fmt::format("step_{:012d}.gck", ck.header.step))
+          writer->written.push_back(e.path());
+      std::sort(writer->written.begin(), writer->written.end());
+    }
+    setup.checkpoint = [writer](const Simulation& s) { (*writer)(s); };
+  }
   const auto t0 = std::chrono::steady_clock::now();
   Simulation sim(std::move(setup));
-  sim.insert_initial();
-  log.info("inserted {} bodies ({} spheres) at t = {:.3f} s", sim.state().bodies.size(), sim.state().spheres.size(),
-           sim.time());
-  sim.run();
+  try {
+    if (!restart.empty()) {
+      ByteReader r(ck.state);
+      try {
+        sim.load_state(r);
+      } catch (const CheckpointError& e) {
+        fmt::print(stderr, "error: {}: {}\n", restart, e.what());
+        return kBadInput;
+      }
+    }
+    sim.insert_initial();
+    if (restart.empty() || ck.header.step == 0)
+      log.info("inserted {} bodies ({} spheres) at t = {:.3f} s", sim.state().bodies.size(),
+               sim.state().spheres.size(), sim.time());
+    sim.run();
+  } catch (const SimulationError& e) {
+    if (tty) fmt::print(stderr, "\n");
+    log.error("simulation failed: {}", e.what());
+    if (!writer->written.empty())
+      log.error("last good checkpoint: {} (granum run --restart {})", writer->written.back().string(),
+                writer->written.back().string());
+    throw;
+  }
   if (tty) fmt::print(stderr, "\n");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -167,6 +292,8 @@ int cmd_run(Args& a, bool check_only, spdlog::logger& log) {
   res["wall_time_s"] = wall;
   res["bodies"] = sim.state().bodies.size();
   res["spheres"] = sim.state().spheres.size();
+  res["state_digest"] = fmt::format("{:016x}", sim.state_digest());
+  if (!restart.empty()) res["restarted_from"] = restart;
   nlohmann::json named = nlohmann::json::object();
   for (const auto& [k, v] : sim.results()) named[k] = v;
   res["results"] = named;
@@ -175,6 +302,7 @@ int cmd_run(Args& a, bool check_only, spdlog::logger& log) {
   write_file_atomically(out_dir / "results.json", res.dump(2) + "\n");
   fmt::print("results ({}):\n", (out_dir / "results.json").string());
   for (const auto& [k, v] : sim.results()) fmt::print("  {:<32} {:.6g}\n", k, v);
+  fmt::print("state digest: {:016x}\n", sim.state_digest());
   fmt::print("run folder: {}\n", out_dir.string());
   if (!failures.empty()) {
     for (const auto& f : failures) fmt::print(stderr, "error: check failed: {}\n", f);

@@ -29,3 +29,10 @@ add_test(NAME "integration: campaign killed with kill -9 resumes to the uninterr
                  ${CMAKE_SOURCE_DIR}/tests/data/studies/tiny_study.toml)
 set_tests_properties("integration: campaign killed with kill -9 resumes to the uninterrupted result"
                      PROPERTIES LABELS "integration;campaign" TIMEOUT 600)
+
+# A run killed with kill -9 and restarted from its checkpoint ends bit for bit as the uninterrupted run.
+add_test(NAME "integration: run killed with kill -9 restarts from its checkpoint bit for bit"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/checkpoint_restart.sh $<TARGET_FILE:granum_cli>
+                 ${CMAKE_SOURCE_DIR}/tests/data/scenarios/checkpoint_drum.toml)
+set_tests_properties("integration: run killed with kill -9 restarts from its checkpoint bit for bit"
+                     PROPERTIES LABELS "integration;checkpoint" TIMEOUT 600)

@@ -1,6 +1,8 @@
 // The DEM engine core. See README.md in this folder for the data flow of one step.
 #include "granum/engine/simulation.hpp"
 
+#include "simulation_impl.hpp"
+
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -22,115 +24,6 @@
 
 namespace granum {
 
-namespace {
-
-struct Scratch {
-  std::vector<ContactIn> in;
-  std::vector<ContactOut> out;
-  std::vector<Real> hist;
-  std::vector<Index> slot;
-};
-
-inline int thread_id() {
-#ifdef _OPENMP
-  return omp_get_thread_num();
-#else
-  return 0;
-#endif
-}
-
-// Sets the OpenMP team size for regions opened by plugins called from here (integrators), restoring it after.
-struct ThreadGuard {
-  int previous = 1;
-  explicit ThreadGuard(int n) {
-#ifdef _OPENMP
-    previous = omp_get_max_threads();
-    omp_set_num_threads(n);
-#else
-    (void)n;
-#endif
-  }
-  ~ThreadGuard() {
-#ifdef _OPENMP
-    omp_set_num_threads(previous);
-#endif
-  }
-  ThreadGuard(const ThreadGuard&) = delete;
-  ThreadGuard& operator=(const ThreadGuard&) = delete;
-};
-
-inline bool key_less(Index a0, Index a1, Index b0, Index b1) { return a0 < b0 || (a0 == b0 && a1 < b1); }
-
-}  // namespace
-
-struct Simulation::Impl {
-  SimulationSetup s;
-  ParticleState st;
-  std::vector<const Wall*> wall_ptrs;
-  std::vector<std::vector<Index>> wall_part_mat;
-  mutable SimView view;
-  Real dt = 0, t_rayleigh = std::numeric_limits<Real>::infinity(), skin = 0, cell = 0, r_max = 0;
-  Real time = 0;
-  long long step = 0;
-  int threads = 1;
-  int H = 0;
-  int chunk = 2048;
-  Index nm = 0;
-  bool second_order = true;
-
-  // per sphere
-  std::vector<Vec3> sF, sT, x_build;
-  std::vector<std::uint8_t> lone;  // the sphere is its body's only sphere, at the COM (sphere centre = body x)
-  std::vector<int> ccount;
-  // contact slots: [0, P) sphere pairs sorted by (i, j); [P, P + W) wall candidates, grouped by wall, each group
-  // sorted by (sphere, feature)
-  std::vector<Index> pi, pj;
-  std::vector<WallCandidate> wc;
-  std::vector<std::size_t> wall_begin;  // size walls + 1, offsets into wc
-  std::vector<WallContactGeom> wg;
-  std::vector<Real> hist;
-  std::vector<Vec3> oF, oTi, oTj;
-  std::vector<std::uint8_t> touch;  // 1 touching; 0 not touching and history zero; 2 not evaluated since the rebuild
-  std::vector<std::size_t> wall_cut;  // scratch of compute_forces (no allocation in the step loop)
-  std::vector<Index> csr_start, csr_e;  // csr_e: slot * 2 + role (0: sphere is i, 1: sphere is j)
-  std::vector<Real> wall_travel;
-  bool need_rebuild = true;
-  bool forces_valid = false;
-  long long n_rebuilds = 0, n_pp = 0, n_pw = 0;
-  std::vector<Scratch> scratch;
-  // linked cells
-  std::vector<Index> cell_start, cell_items, sphere_cell;
-  std::vector<std::vector<std::pair<Index, Index>>> block_pairs;
-  // insertion hash
-  std::unordered_map<std::uint64_t, std::vector<Index>> ins_hash;
-  long long ins_hash_step = -1;
-  std::size_t ins_hash_n = 0;
-  Real ins_cell = 1;
-  std::mt19937_64 rng;
-
-  std::size_t P() const { return pi.size(); }
-  // Threads for a loop of `work` items: small loops run serially (a team costs more than they do).
-  int nt(std::size_t work) const { return work >= static_cast<std::size_t>(chunk) ? threads : 1; }
-  std::size_t nslots() const { return pi.size() + wc.size(); }
-
-  void prepare_shapes();
-  void compute_time_step();
-  // Sphere centres from the bodies. With measure = true it also records the largest squared displacement since the
-  // last neighbour build (fused with the rebuild check of the next compute_forces: one pass, one parallel region).
-  void update_spheres(bool measure = false);
-  Real disp2 = 0;
-  bool disp_valid = false;
-  void compute_forces(Real t_force);
-  bool check_rebuild();
-  void rebuild();
-  void process_chunk(std::size_t begin, std::size_t end, Scratch& sc, const StepContext& ctx);
-  void fill_view() const;
-  std::uint64_t hash_key(const Vec3& x) const {
-    const auto q = [&](Real v) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / ins_cell)) + (1 << 20)) & 0x1FFFFF; };
-    return (q(x.x()) << 42) | (q(x.y()) << 21) | q(x.z());
-  }
-  void refresh_ins_hash();
-};
 
 // ------------------------------------------------------------------------------------------------ setup
 
@@ -388,7 +281,16 @@ void Simulation::Impl::rebuild() {
   oTj.resize(NS);
   touch.assign(NS, 2);
   wg.resize(wc.size());
+  build_csr();
+  x_build = sp.x;
+  std::fill(wall_travel.begin(), wall_travel.end(), 0.0);
+  need_rebuild = false;
+  ++n_rebuilds;
+}
+
+void Simulation::Impl::build_csr() {
   // per-sphere CSR lists of (slot, role), in slot order
+  const std::size_t n = st.spheres.size(), NP = pi.size();
   csr_start.assign(n + 1, 0);
   for (std::size_t k = 0; k < NP; ++k) {
     ++csr_start[static_cast<std::size_t>(pi[k]) + 1];
@@ -407,10 +309,6 @@ void Simulation::Impl::rebuild() {
     for (std::size_t k = 0; k < wc.size(); ++k)
       csr_e[static_cast<std::size_t>(fill[static_cast<std::size_t>(wc[k].sphere)]++)] = static_cast<Index>(2 * (NP + k));
   }
-  x_build = sp.x;
-  std::fill(wall_travel.begin(), wall_travel.end(), 0.0);
-  need_rebuild = false;
-  ++n_rebuilds;
 }
 
 // ------------------------------------------------------------------------------------------------ forces
@@ -692,6 +590,11 @@ Simulation::Simulation(SimulationSetup setup) : p_(std::make_unique<Impl>()) {
     s.walls[w]->set_time(0);
   }
   m.wall_travel.assign(s.walls.size(), 0.0);
+  if (s.checkpoint_interval > 0)
+    m.checkpoint_every = std::max<long long>(1, std::llround(s.checkpoint_interval / m.dt));
+  s.inserter_names.resize(s.inserters.size());
+  for (std::size_t k = 0; k < s.inserters.size(); ++k)
+    if (s.inserter_names[k].empty()) s.inserter_names[k] = "inserter" + std::to_string(k);
   s.observer_names.resize(s.observers.size());
   for (std::size_t k = 0; k < s.observers.size(); ++k)
     if (s.observer_names[k].empty()) s.observer_names[k] = "observer" + std::to_string(k);
@@ -808,13 +711,7 @@ void Simulation::step() {
   ++m.step;
   for (auto& w : m.s.walls) w->set_time(m.time);
   m.forces_valid = m.second_order;
-  if (m.step % 1000 == 0) {
-    for (std::size_t k = 0; k < m.st.bodies.size(); ++k)
-      if (!m.st.bodies.x[k].allFinite() || !m.st.bodies.v[k].allFinite())
-        throw SimulationError(fmt::format("body {} has a non-finite state at t = {:.6g} s (step {}): unstable time "
-                                          "step or overlapping insertion",
-                                          k, m.time, m.step));
-  }
+  m.maybe_check(false);
 }
 
 void Simulation::steps(long long n) {
@@ -829,45 +726,68 @@ void Simulation::rebuild_neighbours() {
 
 void Simulation::insert_initial() {
   Impl& m = *p_;
-  Real settle_e = 0, settle_t = 0;
-  for (auto& ins : m.s.inserters) {
-    ins->insert(*this, m.rng, m.time);
-    settle_e = std::max(settle_e, ins->settle_energy_per_body());
-    settle_t = std::max(settle_t, ins->max_settle_time());
+  if (m.phase >= 2) return;  // restored from a checkpoint taken after settling
+  if (m.phase == 0) {
+    m.settle_e = 0;
+    Real settle_t = 0;
+    for (auto& ins : m.s.inserters) {
+      ins->insert(*this, m.rng, m.time);
+      m.settle_e = std::max(m.settle_e, ins->settle_energy_per_body());
+      settle_t = std::max(settle_t, ins->max_settle_time());
+    }
+    if (m.s.log) m.s.log->info("inserted {} bodies ({} spheres)", m.st.bodies.size(), m.st.spheres.size());
+    m.settle_t_end = m.time + (settle_t > 0 ? settle_t : std::numeric_limits<Real>::infinity());
+    m.settle_k = 0;
+    m.phase = 1;
+    m.define_domain();
   }
-  if (m.s.log) m.s.log->info("inserted {} bodies ({} spheres)", m.st.bodies.size(), m.st.spheres.size());
-  if (settle_e <= 0 || m.st.bodies.size() == 0) return;
-  const Real t_end = m.time + (settle_t > 0 ? settle_t : std::numeric_limits<Real>::infinity());
+  if (m.settle_e <= 0 || m.st.bodies.size() == 0) {
+    m.phase = 2;
+    return;
+  }
   const long long check = std::max<long long>(1, static_cast<long long>(1e-3 / m.dt));
-  long long k = 0;
   for (;;) {
     step();
-    if (++k % check == 0) {
+    if (++m.settle_k % check == 0) {
       const Energies e = energies();
-      if (e.total() / static_cast<Real>(m.st.bodies.size()) < settle_e) break;
+      if (e.total() / static_cast<Real>(m.st.bodies.size()) < m.settle_e) break;
     }
-    if (m.time >= t_end) {
-      if (m.s.log) m.s.log->warn("settling stopped at max_settle_time {:.3g} s before reaching {:.3g} J per body", settle_t, settle_e);
+    if (m.time >= m.settle_t_end) {
+      if (m.s.log)
+        m.s.log->warn("settling stopped at max_settle_time (t = {:.3g} s) before reaching {:.3g} J per body", m.time,
+                      m.settle_e);
       break;
     }
+    m.maybe_checkpoint(*this);
   }
-  if (m.s.log) m.s.log->info("settled after {} steps, t = {:.4g} s", k, m.time);
+  m.phase = 2;
+  if (m.s.log) m.s.log->info("settled after {} steps, t = {:.4g} s", m.settle_k, m.time);
 }
 
 void Simulation::run() {
   Impl& m = *p_;
-  const Real t_end = m.time + m.s.duration;
-  const long long n_steps = static_cast<long long>(std::llround(m.s.duration / m.dt));
+  if (m.phase < 2) {  // no inserter ran: the bodies were added directly (tests, benchmarks)
+    m.phase = 2;
+    m.define_domain();
+  }
+  if (m.phase == 2 || m.phase == 4) {  // a fresh run; a restored one (phase 3) continues without on_start
+    m.run_start_step = m.step;
+    m.run_steps = static_cast<long long>(std::llround(m.s.duration / m.dt));
+    for (auto& o : m.s.observers) o->on_start(view());
+    m.phase = 3;
+  }
+  const long long n_steps = m.run_steps;
+  const Real t_end = m.time + static_cast<Real>(m.run_start_step + n_steps - m.step) * m.dt;
   std::vector<long long> every;
   for (auto& o : m.s.observers) every.push_back(o->every(m.dt));
-  for (auto& o : m.s.observers) o->on_start(view());
   const auto t0 = std::chrono::steady_clock::now();
   auto last = t0;
   const long long start_step = m.step;
-  for (long long k = 0; k < n_steps; ++k) {
+  for (long long k = m.step - m.run_start_step; k < n_steps; ++k) {
     step();
     for (std::size_t q = 0; q < m.s.observers.size(); ++q)
       if (every[q] > 0 && m.step % every[q] == 0) m.s.observers[q]->on_step(view());
+    if (k + 1 < n_steps) m.maybe_checkpoint(*this);
     if ((k & 63) == 63 || k + 1 == n_steps) {
       const auto now = std::chrono::steady_clock::now();
       const double since = std::chrono::duration<double>(now - last).count();
@@ -889,6 +809,7 @@ void Simulation::run() {
     }
   }
   for (auto& o : m.s.observers) o->on_finish(view());
+  m.phase = 4;
 }
 
 std::map<std::string, Real> Simulation::results() const {

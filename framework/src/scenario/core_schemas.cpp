@@ -29,6 +29,38 @@ const ParamSchema& simulation_schema() {
   return s;
 }
 
+const ParamSchema& checkpoint_schema() {
+  static const ParamSchema s = {
+      ParamSpec::real("interval", "s", "Simulated time between checkpoints (0 = none); restart with granum run --restart")
+          .non_negative()
+          .def(0.0),
+      ParamSpec::integer("keep", "How many of the newest checkpoints to keep").range(1, 1000).def(2),
+      ParamSpec::string("directory", "Folder of the checkpoint files, relative to the run folder").def("checkpoints"),
+  };
+  return s;
+}
+
+const ParamSchema& checks_schema() {
+  static const ParamSchema s = {
+      ParamSpec::integer("every", "Steps between instability checks (0 = off); also checked before each checkpoint")
+          .non_negative()
+          .def(1000),
+      ParamSpec::real("max_overlap_fraction", "", "Largest overlap allowed, as a fraction of the smaller radius "
+                                                   "(at 1 the smaller centre reaches the other surface)")
+          .positive()
+          .def(1.0),
+      ParamSpec::real("energy_jump", "", "Largest growth factor of the kinetic energy between two checks (above what "
+                                          "falling the domain's diagonal supplies)")
+          .range(1.0, 1e12)
+          .def(100.0),
+      ParamSpec::real("domain_margin", "", "The domain is the walls' and the initial bed's box grown by this fraction "
+                                            "of its diagonal")
+          .non_negative()
+          .def(0.25),
+  };
+  return s;
+}
+
 const ParamSchema& plugins_schema() {
   static const ParamSchema s = {
       ParamSpec::string_list("paths", "Directories searched for plugins, relative to the scenario file").opt(),

@@ -6,6 +6,8 @@ namespace granum {
 
 const ParamSchema& simulation_schema();
 const ParamSchema& plugins_schema();
+const ParamSchema& checkpoint_schema();
+const ParamSchema& checks_schema();
 ParamSchema core_material_schema();
 // dt = seconds (float > 0) or "rayleigh:F" (0 < F <= 1).
 TimeStepSpec parse_time_step(const toml::node* node, const SourceLocation& table_where, Diagnostics& diags,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "granum/scenario/scenario.hpp"
 #include "scenario/core_schemas.hpp"
@@ -15,7 +16,7 @@ namespace {
 
 const std::vector<std::string> kTopLevel = {"extends",    "description", "simulation", "plugins",  "materials",
                                             "interactions", "contact",   "integrator", "shapes",   "walls",
-                                            "inserters",  "observers",   "checkpoint"};
+                                            "inserters",  "observers",   "checkpoint", "checks"};
 
 SourceLocation loc_of(const toml::source_region& r) {
   return {r.path ? *r.path : std::string(), static_cast<int>(r.begin.line), static_cast<int>(r.begin.column)};
@@ -399,6 +400,19 @@ Scenario load_scenario(const fs::path& file, const std::vector<Override>& overri
     sc.dt = parse_time_step(st->get("dt"), sc.simulation.where(), diags, &sc.overrides);
   }
 
+  // [checkpoint] and [checks] (both optional)
+  for (auto [name, schema, dest] : {std::tuple{"checkpoint", &checkpoint_schema(), &sc.checkpoint},
+                                    std::tuple{"checks", &checks_schema(), &sc.checks}}) {
+    const auto* n = sc.merged.get(name);
+    toml::table empty;
+    const toml::table* t = n ? n->as_table() : &empty;
+    if (!t) {
+      diags.error(location_of(*n, name, &sc.overrides), name, "expected table");
+      t = &empty;
+    }
+    *dest = validate_table(*t, *schema, name, diags, &sc.overrides);
+  }
+
   resolve_contact(c);
   // Build the contact models now: their info() declares the material and pair parameters to validate.
   BuildContext bctx;
@@ -468,6 +482,8 @@ std::string Scenario::resolved_toml() const {
   toml::table root;
   root.insert("simulation", to_toml(simulation));
   root.get("simulation")->as_table()->insert_or_assign("dt", dt.text());
+  root.insert("checkpoint", to_toml(checkpoint));
+  root.insert("checks", to_toml(checks));
   toml::table mats;
   for (Index i = 0; i < materials.size(); ++i) {
     const auto& m = materials[i];

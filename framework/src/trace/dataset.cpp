@@ -45,6 +45,31 @@ TraceData make_trace_data(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, st
   return d;
 }
 
+TraceData select_rows(const TraceData& d, const std::vector<int>& rows) {
+  const long n = static_cast<long>(rows.size());
+  Eigen::MatrixXd x(n, d.x.cols());
+  Eigen::VectorXd y(n);
+  for (long i = 0; i < n; ++i) {
+    x.row(i) = d.x.row(rows[static_cast<std::size_t>(i)]);
+    y(i) = d.y(rows[static_cast<std::size_t>(i)]);
+  }
+  TraceData s = make_trace_data(x, y, d.factors, d.response);
+  s.source = d.source;
+  auto pick = [&](const Eigen::VectorXd& v) {
+    Eigen::VectorXd o(n);
+    for (long i = 0; i < n; ++i) o(i) = v(rows[static_cast<std::size_t>(i)]);
+    return o;
+  };
+  if (d.run_order) s.run_order = pick(*d.run_order);
+  for (const auto& [k, v] : d.covariates) s.covariates[k] = pick(v);
+  for (long i = 0; i < n; ++i) {
+    const auto r = static_cast<std::size_t>(rows[static_cast<std::size_t>(i)]);
+    s.source_row[static_cast<std::size_t>(i)] = d.source_row[r];
+    if (!d.run_id.empty()) s.run_id.push_back(d.run_id[r]);
+  }
+  return s;
+}
+
 TraceData read_trace_data(const DataSpec& spec) {
   const auto t = io::CsvTable::read(spec.path);
   if (spec.factors.empty()) throw io::CsvError(t.source(), 1, 1, "no factor columns named");
@@ -55,6 +80,8 @@ TraceData read_trace_data(const DataSpec& spec) {
   for (const auto& c : spec.covariates) ccol.push_back(t.column_index(c));
   const bool has_order = !spec.run_order.empty();
   const std::size_t ocol = has_order ? t.column_index(spec.run_order) : 0;
+  const bool has_run = !spec.run_id.empty();
+  const std::size_t idcol = has_run ? t.column_index(spec.run_id) : 0;
   if (t.rows() == 0) throw io::CsvError(t.source(), 2, 1, "no data rows");
 
   const bool wide_all = spec.replicates == ReplicateMode::All;
@@ -64,6 +91,7 @@ TraceData read_trace_data(const DataSpec& spec) {
   Eigen::VectorXd y(n), order(n);
   std::vector<Eigen::VectorXd> cov(ccol.size(), Eigen::VectorXd(n));
   std::vector<int> src(static_cast<std::size_t>(n));
+  std::vector<long> runs;
   long i = 0;
   for (std::size_t r = 0; r < t.rows(); ++r) {
     auto finite = [&](std::size_t c) {
@@ -76,6 +104,8 @@ TraceData read_trace_data(const DataSpec& spec) {
     std::vector<double> ys;
     for (auto c : rcol) ys.push_back(finite(c));
     const double o = has_order ? finite(ocol) : 0.0;
+    const double run = has_run ? finite(idcol) : 0.0;
+    if (run != std::round(run)) throw t.error_at(r, idcol, "a run id (seed) must be an integer");
     std::vector<double> cs;
     for (auto c : ccol) cs.push_back(finite(c));
     if (!wide_all) {
@@ -89,6 +119,7 @@ TraceData read_trace_data(const DataSpec& spec) {
       order(i) = o;
       for (std::size_t c = 0; c < cs.size(); ++c) cov[c](i) = cs[c];
       src[static_cast<std::size_t>(i)] = static_cast<int>(t.line_of(r));
+      if (has_run) runs.push_back(static_cast<long>(run));
       ++i;
     }
   }
@@ -99,6 +130,7 @@ TraceData read_trace_data(const DataSpec& spec) {
   d.source = t.source();
   d.source_row = src;
   if (has_order) d.run_order = order;
+  d.run_id = runs;
   for (std::size_t c = 0; c < ccol.size(); ++c) d.covariates[spec.covariates[c]] = cov[c];
   return d;
 }

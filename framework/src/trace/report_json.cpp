@@ -60,6 +60,8 @@ json trace_to_json(const TraceResult& r) {
   json ranking = json::array(), skipped = json::array();
   for (const auto& c : r.candidates) {
     json e = {{"name", c.candidate.name}, {"kind", kind_name(c.candidate.kind)}, {"status", c.status}};
+    e["screen"] = {{"test", "score"}, {"screened", c.screened}, {"statistic", num(c.score_statistic)},
+                   {"p_value", num(c.score_p)}, {"p_holm", num(c.score_p_holm)}};
     if (!c.evaluated) { skipped.push_back(e); continue; }
     e["rank"] = c.rank;
     e["delta_bic"] = num(c.delta_bic);
@@ -79,6 +81,10 @@ json trace_to_json(const TraceResult& r) {
       e["named_value_in_ci"] = c.named_value_in_ci;
     }
     e["match"] = num(c.match);
+    e["p_holm"] = num(c.p_holm);
+    e["vif"] = num(c.vif);
+    e["max_cos_declared"] = num(c.max_cos_declared);
+    e["closest_declared"] = c.closest_declared;
     e["loo_rmse"] = num(c.loo_rmse);
     json sig = json::array();
     for (long g = 0; g < c.signature_condition.size(); ++g) sig.push_back(num(c.signature_condition(g)));
@@ -96,6 +102,46 @@ json trace_to_json(const TraceResult& r) {
     ns.push_back(e);
   }
   j["not_separable"] = ns;
+  j["screen"] = {{"test", "score (Lagrange multiplier), chi2 1 df"}, {"correction", "Holm"},
+                 {"family", r.screened}, {"refitted", r.refitted}};
+  json conf = json::array();
+  for (const auto& c : r.confounded)
+    conf.push_back({{"candidate", c.candidate}, {"declared_term", c.declared_term}, {"vif", num(c.vif)},
+                    {"cos", num(c.cos)},
+                    {"separating_condition", c.has_condition ? point(r.factors, c.condition) : json(nullptr)},
+                    {"separating_column_value", num(c.column_value)},
+                    {"variance_reduction", num(c.variance_reduction)}, {"advice", c.advice}});
+  j["confounded"] = conf;
+  const auto& pr = r.pseudo_replication;
+  j["pseudo_replication"] = {{"checked", pr.checked}, {"detected", pr.detected}, {"reason", pr.reason},
+                             {"runs", pr.runs}, {"n_before", pr.n_before}, {"within_sd", num(pr.within_sd)},
+                             {"between_sd", num(pr.between_sd)}, {"f", num(pr.f)}, {"p_value", num(pr.p_value)},
+                             {"df", {pr.df1, pr.df2}}, {"averaged", pr.averaged}, {"message", pr.message}};
+  const auto& h = r.heteroscedasticity;
+  j["heteroscedasticity"] = {{"test", "Brown-Forsythe"}, {"testable", h.testable}, {"detected", h.detected},
+                             {"f", num(h.f)}, {"p_value", num(h.p_value)}, {"df", {h.df1, h.df2}},
+                             {"sd_ratio", num(h.sd_ratio)}, {"weighted", h.weighted},
+                             {"weighted_lack_of_fit", h.weighted ? lof_json(h.weighted_lack_of_fit) : json(nullptr)},
+                             {"message", h.message}};
+  const auto& ic = r.influence;
+  j["influence"] = {{"checked", ic.checked}, {"observation", ic.checked ? json(ic.observation + 1) : json(nullptr)},
+                    {"source_row", ic.source_row}, {"cooks_distance", num(ic.cooks_distance)},
+                    {"p_without", num(ic.p_without)}, {"p_holm_without", num(ic.p_holm_without)},
+                    {"delta_bic_without", num(ic.delta_bic_without)}, {"survives", ic.survives},
+                    {"message", ic.message}};
+  json outl = json::array();
+  for (const auto& o : r.outliers)
+    outl.push_back({{"observation", o.observation + 1}, {"source_row", o.source_row},
+                    {"condition", point(r.factors, r.per_condition[static_cast<std::size_t>(o.condition)].x)},
+                    {"residual", num(o.residual)}, {"t", num(o.t)}, {"threshold", num(o.threshold)},
+                    {"p_bonferroni", num(o.p_bonferroni)}, {"advice", o.advice}});
+  j["outliers"] = outl;
+  json where = json::array();
+  for (const auto& w : r.unexplained.where)
+    where.push_back({{"condition", point(r.factors, w.x)}, {"residual", num(w.residual)}, {"z", num(w.z)}});
+  j["unexplained"] = {{"present", r.unexplained.present}, {"size_rms", num(r.unexplained.size_rms)},
+                      {"size_relative", num(r.unexplained.size_relative)}, {"where", where},
+                      {"advice", r.unexplained.advice}};
   j["added"] = r.added ? json(*r.added) : json(nullptr);
   j["attribution"] = r.attribution;
   j["alternatives"] = r.alternatives;

@@ -34,6 +34,12 @@ std::string trace_to_markdown(const TraceResult& r, const std::string& title) {
                      r.residual.df_lack_of_fit, r.residual.df_pure_error, g4(r.residual.p_value),
                      r.significant ? "significant" : "not significant", g4(r.error_before.pure_error_sd));
   }
+  if (r.pseudo_replication.checked)
+    m += fmt::format("Pseudo-replication: **{}** — {}.\n\n", r.pseudo_replication.detected ? "detected" : "not detected",
+                     r.pseudo_replication.message);
+  if (r.heteroscedasticity.testable || !r.heteroscedasticity.message.empty())
+    m += fmt::format("Heteroscedasticity: **{}** — {}.\n\n",
+                     r.heteroscedasticity.detected ? "detected" : "not detected", r.heteroscedasticity.message);
   m += "| condition | n | mean | sd | predicted | residual | LOO residual |\n|---|---|---|---|---|---|---|\n";
   for (const auto& c : r.per_condition)
     m += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", pt(r.factors, c.x), c.n, g4(c.mean), g4(c.sd),
@@ -44,13 +50,16 @@ std::string trace_to_markdown(const TraceResult& r, const std::string& title) {
   if (any) {
     m += "ΔBIC, ΔAIC = (declared + candidate) − declared (negative favours the candidate). Match = correlation of "
          "the candidate's signature with the declared residual.\n\n"
-         "| rank | candidate | match | strength | 95 % interval | test | p | ΔBIC | ΔAIC | LOO RMSE |\n"
-         "|---|---|---|---|---|---|---|---|---|---|\n";
+         "Score = Lagrange-multiplier screen from the declared fit; p Holm = joint-refit p adjusted over the "
+         "family of " + std::to_string(r.screened) + " candidates. VIF vs the declared terms (linear candidates).\n\n"
+         "| rank | candidate | match | strength | 95 % interval | test | p | p Holm | score p | ΔBIC | ΔAIC | LOO RMSE | VIF |\n"
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& c : r.candidates) {
       if (!c.evaluated) continue;
-      m += fmt::format("| {} | {} | {} | {} | [{}{}, {}{}] ({}) | {} | {} | {} | {} | {} |\n", c.rank, c.candidate.name,
-                       g4(c.match), g4(c.strength), c.ci_low_open ? "≤" : "", g4(c.ci_low), c.ci_high_open ? "≥" : "",
-                       g4(c.ci_high), c.ci_method, c.test, g4(c.p_value), g4(c.delta_bic), g4(c.delta_aic), g4(c.loo_rmse));
+      m += fmt::format("| {} | {} | {} | {} | [{}{}, {}{}] ({}) | {} | {} | {} | {} | {} | {} | {} | {} |\n", c.rank,
+                       c.candidate.name, g4(c.match), g4(c.strength), c.ci_low_open ? "≤" : "", g4(c.ci_low),
+                       c.ci_high_open ? "≥" : "", g4(c.ci_high), c.ci_method, c.test, g4(c.p_value), g4(c.p_holm),
+                       c.screened ? g4(c.score_p) : "–", g4(c.delta_bic), g4(c.delta_aic), g4(c.loo_rmse), g4(c.vif));
     }
     for (const auto& c : r.candidates)
       if (c.evaluated && c.candidate.kind == CandidateKind::Transform && std::isfinite(c.candidate.named_value))
@@ -64,7 +73,28 @@ std::string trace_to_markdown(const TraceResult& r, const std::string& title) {
     m += "\n**Not separable on these data** (|cos| of signatures > threshold):\n\n";
     for (const auto& p : r.not_separable) m += fmt::format("- {} vs {}: cos = {}; {}\n", p.a, p.b, g4(p.cos), p.advice);
   }
+  if (!r.confounded.empty()) {
+    m += "\n**Confounded with the declared terms** (not attributed):\n\n";
+    for (const auto& c : r.confounded) m += fmt::format("- {}\n", c.advice);
+  }
   m += fmt::format("\n## 4. Decision\n\n{}\n\n", r.decision);
+  if (r.influence.checked) m += fmt::format("Influence check: {}.\n\n", r.influence.message);
+  if (r.unexplained.present) {
+    m += fmt::format("**Unexplained discrepancy**: RMS {} ({} × pure-error sd) beyond replicate noise. Largest "
+                     "standardised condition residuals:\n\n| condition | residual | z |\n|---|---|---|\n",
+                     g4(r.unexplained.size_rms), g4(r.unexplained.size_relative));
+    for (const auto& w : r.unexplained.where)
+      m += fmt::format("| {} | {} | {} |\n", pt(r.factors, w.x), g4(w.residual), g4(w.z));
+    m += "\nNone of the candidates explains it: add runs near these conditions or consider effects outside the "
+         "candidate list.\n\n";
+  }
+  m += "Outlying runs (externally studentised residual of the final model, Bonferroni threshold): ";
+  if (r.outliers.empty()) m += "none.\n\n";
+  else {
+    m += "\n\n";
+    for (const auto& o : r.outliers) m += fmt::format("- {}\n", o.advice);
+    m += "\n";
+  }
   m += "## 5. Error before and after (original units)\n\n| | before | after |\n|---|---|---|\n";
   auto line = [&](const char* name, double b, double a) { m += fmt::format("| {} | {} | {} |\n", name, g4(b), g4(a)); };
   const auto &b = r.error_before, &a = r.error_after;

@@ -10,7 +10,7 @@
 #include <fmt/format.h>
 
 #include "granum/study/distributions.hpp"
-#include "trace/trace_internal.hpp"
+#include "trace/robust_internal.hpp"
 
 namespace granum::trace {
 
@@ -18,61 +18,6 @@ using namespace detail;
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// Evidence for one candidate: joint refit (declared coefficients + strength), nested test, information criteria.
-void evaluate(CandidateResult& r, const SurrogateModel& m, const TraceData& d, const VariantFit& declared,
-              const TraceOptions& o) {
-  const Candidate& c = r.candidate;
-  const int n = d.n();
-  const ModelForm form = candidate_form(m, d, c);
-  double ll1 = kNaN;
-  if (c.is_linear()) {
-    const VariantFit f = fit_variant(Variant{form.x, Transform{}, {}}, d.y, all_rows(n));
-    if (f.lin.aliased[static_cast<std::size_t>(form.column)]) {
-      r.status = "aliased with the declared model on these data (its column is a combination of declared terms)";
-      return;
-    }
-    if (f.lin.df() <= 0) { r.status = "no residual degrees of freedom left with this candidate"; return; }
-    r.strength = r.strength_used = f.lin.beta(form.column);
-    r.strength_se = f.lin.std_error(form.column);
-    const double tcrit = study::t_critical_two_sided(1.0 - o.level, f.lin.df());
-    r.ci_low = r.strength - tcrit * r.strength_se;
-    r.ci_high = r.strength + tcrit * r.strength_se;
-    r.ci_method = "t";
-    r.test = "F";
-    r.df1 = 1;
-    r.df2 = f.lin.df();
-    r.statistic = (declared.lin.sse - f.lin.sse) / (f.lin.sse / f.lin.df());
-    r.p_value = study::f_pvalue(std::max(0.0, r.statistic), 1, f.lin.df());
-    ll1 = f.loglik;
-  } else {
-    const TransformProfile p = profile_transform(form.x, d.y, c.transform, all_rows(n), o.level, true);
-    if (!p.valid) {
-      r.status = c.transform == TransformKind::BoxCox ? "needs positive responses" : "not defined on these responses";
-      return;
-    }
-    r.strength = p.strength;
-    r.strength_used = form.profile ? p.strength : c.named_value;
-    r.ci_low = p.ci_low; r.ci_high = p.ci_high;
-    r.ci_low_open = p.low_open; r.ci_high_open = p.high_open;
-    r.strength_se = kNaN;
-    r.ci_method = "profile";
-    r.test = "LR";
-    r.statistic = std::max(0.0, 2.0 * (p.loglik_max - declared.loglik));
-    r.p_value = chi2_1_pvalue(r.statistic);
-    r.df1 = 1; r.df2 = kNaN;
-    ll1 = p.loglik_max;
-    if (std::isfinite(c.named_value)) r.named_value_in_ci = c.named_value >= p.ci_low && c.named_value <= p.ci_high;
-  }
-  // One extra parameter (the strength) in both criteria.
-  r.delta_aic = -2.0 * (ll1 - declared.loglik) + 2.0;
-  r.delta_bic = -2.0 * (ll1 - declared.loglik) + std::log(static_cast<double>(n));
-  bool est = true;
-  const Eigen::VectorXd loo = loo_condition_predictions(form, d, est);
-  r.loo_estimable = est;
-  r.loo_rmse = est ? std::sqrt((d.y - loo).squaredNorm() / n) : std::numeric_limits<double>::infinity();
-  r.evaluated = true;
-}
 
 bool is_factor_only(const Candidate& c) { return c.kind == CandidateKind::Term || c.kind == CandidateKind::Transform; }
 
@@ -83,15 +28,28 @@ std::string point_text(const std::vector<std::string>& f, const Eigen::VectorXd&
 }
 }  // namespace
 
-TraceResult run_trace(const TraceData& d, const SurrogateModel& m, const std::vector<Candidate>& candidates,
+TraceResult run_trace(const TraceData& data, const SurrogateModel& m, const std::vector<Candidate>& candidates,
                       const TraceOptions& o) {
   TraceResult R;
-  R.factors = d.factors;
-  R.response = d.response;
+  R.factors = data.factors;
+  R.response = data.response;
   R.declared_terms = m.term_names();
+  R.alpha = o.alpha;
+
+  // Step 0: the independent unit. Sub-samples of one run are averaged before anything is tested.
+  TraceData averaged;
+  if (o.detect_pseudo_replication) {
+    R.pseudo_replication = check_pseudo_replication(data, o.pseudo_alpha);
+    if (R.pseudo_replication.detected) {
+      averaged = run_means(data, run_groups(data));
+      R.pseudo_replication.averaged = true;
+      R.warnings.push_back("pseudo-replication: " + R.pseudo_replication.message +
+                           fmt::format("; the trace uses the {} run means", averaged.n()));
+    }
+  }
+  const TraceData& d = R.pseudo_replication.averaged ? averaged : data;
   R.n = d.n();
   R.conditions = d.groups();
-  R.alpha = o.alpha;
   if (static_cast<int>(m.terms.size()) > d.groups())
     throw std::invalid_argument(fmt::format("the declared model has {} terms but the data have only {} conditions",
                                             m.terms.size(), d.groups()));
@@ -105,13 +63,17 @@ TraceResult run_trace(const TraceData& d, const SurrogateModel& m, const std::ve
   for (std::size_t j = 0; j < m.terms.size(); ++j) R.declared_coefficients.push_back(fit0.lin.beta(static_cast<long>(j)));
   for (std::size_t j = 0; j < fit0.lin.aliased.size(); ++j)
     if (fit0.lin.aliased[j]) R.warnings.push_back(fmt::format("declared term {} is aliased on these data", R.declared_terms[j]));
-  R.steps.push_back(fmt::format("1. fitted the declared model ({} terms) to {} observations at {} conditions",
-                                m.terms.size(), d.n(), d.groups()));
+  R.steps.push_back(fmt::format("1. fitted the declared model ({} terms) to {} observations at {} conditions{}",
+                                m.terms.size(), d.n(), d.groups(),
+                                R.pseudo_replication.averaged ? " (run means: pseudo-replication detected)" : ""));
 
-  // Step 2: residual against replicate noise.
+  // Step 2: residual against replicate noise (weighted when the noise is heteroscedastic).
   R.error_before = error_summary(f0, d, fit0, Transform{});
   R.residual = R.error_before.lack_of_fit;
-  R.significant = R.residual.testable && R.residual.p_value < o.alpha;
+  R.heteroscedasticity = check_heteroscedasticity(d, m, f0, o);
+  const LackOfFit& gate = R.heteroscedasticity.weighted ? R.heteroscedasticity.weighted_lack_of_fit : R.residual;
+  R.significant = gate.testable && gate.p_value < o.alpha;
+  if (R.heteroscedasticity.detected) R.warnings.push_back("heteroscedasticity: " + R.heteroscedasticity.message);
   const Eigen::VectorXd res0 = d.y - fit0.predicted;
   const Eigen::VectorXd loo0 = [&] { bool e; return loo_condition_predictions(f0, d, e); }();
   const Eigen::VectorXd mean_y = condition_means(d, d.y);
@@ -131,38 +93,102 @@ TraceResult run_trace(const TraceData& d, const SurrogateModel& m, const std::ve
     R.per_condition.push_back(row);
   }
   R.error_after = R.error_before;
-  if (!R.residual.testable) {
+  // Outlying runs of the final model, and an unexplained discrepancy when the residual stays significant.
+  auto finish = [&](const ModelForm& f, const VariantFit& fit, bool after) {
+    R.outliers = outlying_runs(f, fit, d, o.alpha);
+    for (const auto& out : R.outliers) R.warnings.push_back("outlier: " + out.advice);
+    const bool stays = after ? R.error_after.lack_of_fit.testable && R.error_after.lack_of_fit.p_value < o.alpha
+                             : R.significant;
+    if (stays) {
+      R.unexplained = unexplained_discrepancy(d, f, fit, R.per_condition, after, o.discrepancy_conditions);
+      R.steps.push_back("6. " + R.unexplained.advice);
+    }
+    return R;
+  };
+  if (!gate.testable) {
     R.decision = fmt::format("The residual cannot be tested ({}); nothing was added.", R.residual.message);
     R.steps.push_back("2. " + R.decision);
-    return R;
+    return finish(f0, fit0, false);
   }
-  R.steps.push_back(fmt::format("2. lack of fit F = {:.4g} on ({:g}, {:g}) df, p = {:.4g}: {}", R.residual.f,
-                                R.residual.df_lack_of_fit, R.residual.df_pure_error, R.residual.p_value,
+  R.steps.push_back(fmt::format("2. lack of fit F = {:.4g} on ({:g}, {:g}) df, p = {:.4g}{}: {}", gate.f,
+                                gate.df_lack_of_fit, gate.df_pure_error, gate.p_value,
+                                R.heteroscedasticity.weighted ? " (weighted: heteroscedastic noise)" : "",
                                 R.significant ? "the residual exceeds replicate noise" : "not significant"));
   if (!R.significant) {
-    R.decision = fmt::format("The residual is within replicate noise (lack of fit p = {:.3g} >= alpha = {:g}); "
-                             "nothing was added.", R.residual.p_value, o.alpha);
+    R.decision = R.heteroscedasticity.weighted
+                     ? fmt::format("The replicate noise is heteroscedastic (Brown-Forsythe p = {:.3g}); weighted by it, "
+                                   "the residual is within noise (lack of fit p = {:.3g}, unweighted {:.3g}): the spread "
+                                   "is noise, not a missing mean effect; the mean model was left alone.",
+                                   R.heteroscedasticity.p_value, gate.p_value, R.residual.p_value)
+                     : fmt::format("The residual is within replicate noise (lack of fit p = {:.3g} >= alpha = {:g}); "
+                                   "nothing was added.", gate.p_value, o.alpha);
     for (const auto& c : candidates) {
       CandidateResult cr;
       cr.candidate = c;
       cr.status = "not evaluated: the residual is not significant";
       R.candidates.push_back(cr);
     }
-    return R;
+    return finish(f0, fit0, false);
   }
 
-  // Step 3: trace. Signatures, match with the residual, joint refit and evidence.
+  // Step 3a: screen every candidate by its score test from the declared fit (cheap), Holm over the family.
   const Eigen::MatrixXd grid = level_grid(d);
   std::vector<Eigen::VectorXd> sig_new(candidates.size());
+  std::vector<double> score_p;
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     CandidateResult cr;
     cr.candidate = candidates[i];
-    signature(m, d, candidates[i], grid, cr.signature, sig_new[i]);
+    score_test(cr, m, d, fit0);
+    if (cr.screened) score_p.push_back(cr.score_p);
+    R.candidates.push_back(cr);
+  }
+  R.screened = static_cast<int>(score_p.size());
+  {
+    const auto adj = holm_adjust(score_p);
+    std::size_t k = 0;
+    for (auto& c : R.candidates)
+      if (c.screened) c.score_p_holm = adj[k++];
+  }
+  // Step 3b: confirm the strongest by a joint refit (declared coefficients + strength) with signatures.
+  std::vector<std::size_t> by_score(R.candidates.size());
+  for (std::size_t i = 0; i < by_score.size(); ++i) by_score[i] = i;
+  std::stable_sort(by_score.begin(), by_score.end(), [&](std::size_t a, std::size_t b) {
+    const auto &x = R.candidates[a], &y = R.candidates[b];
+    if (x.screened != y.screened) return x.screened;
+    return x.score_statistic > y.score_statistic;
+  });
+  for (std::size_t k = 0; k < by_score.size(); ++k) {
+    CandidateResult& cr = R.candidates[by_score[k]];
+    if (!cr.screened) {
+      // Aliased (zero signature) or a transform not defined here: the refit says which.
+    } else if (o.confirm_max > 0 && static_cast<int>(k) >= o.confirm_max) {
+      cr.status = fmt::format("screened out: score test only (Holm p = {:.3g}); not among the {} strongest",
+                              cr.score_p_holm, o.confirm_max);
+      continue;
+    }
+    signature(m, d, cr.candidate, grid, cr.signature, sig_new[by_score[k]]);
     cr.signature_condition = condition_means(d, cr.signature);
     cr.match = correlation(cr.signature, res0);
     evaluate(cr, m, d, fit0, o);
-    R.candidates.push_back(cr);
+    collinearity(cr, m, d);
+    if (cr.evaluated) ++R.refitted;
   }
+  // Holm over the family of screened candidates: confirmed ones by their joint-refit p, the rest by the score p.
+  {
+    std::vector<double> p;
+    std::vector<std::size_t> idx;
+    for (std::size_t i = 0; i < R.candidates.size(); ++i) {
+      const auto& c = R.candidates[i];
+      if (!c.screened && !c.evaluated) continue;
+      p.push_back(c.evaluated ? c.p_value : c.score_p);
+      idx.push_back(i);
+    }
+    const auto adj = holm_adjust(p);
+    for (std::size_t k = 0; k < idx.size(); ++k) R.candidates[idx[k]].p_holm = adj[k];
+    R.screened = static_cast<int>(idx.size());  // the family size of the correction
+  }
+  for (const auto& c : R.candidates)
+    if (c.evaluated && is_confounded(c, o)) R.confounded.push_back(separating_run(c, m, d));
   // Not separable: near-collinear signatures over the observations.
   for (std::size_t i = 0; i < R.candidates.size(); ++i)
     for (std::size_t j = i + 1; j < R.candidates.size(); ++j) {
@@ -207,41 +233,53 @@ TraceResult run_trace(const TraceData& d, const SurrogateModel& m, const std::ve
   });
   int rank = 0;
   for (auto& c : R.candidates) if (c.evaluated) c.rank = ++rank;
-  R.steps.push_back(fmt::format("3. evaluated {} candidate(s); {} pair(s) not separable on these data", rank,
-                                R.not_separable.size()));
+  R.steps.push_back(fmt::format("3. screened {} candidate(s) by score tests (Holm), confirmed {} by joint refits; {} "
+                                "pair(s) not separable, {} confounded with the declared terms", R.screened, rank,
+                                R.not_separable.size(), R.confounded.size()));
 
-  // Step 4: add the best only if its evidence holds and it predicts left-out conditions better.
-  if (rank == 0) {
-    R.decision = "The residual is significant but no candidate could be evaluated; nothing was added.";
+  // Step 4: add the best only if its evidence holds (Holm), it is not confounded, it predicts left-out
+  // conditions better, and the evidence survives deleting its most influential run.
+  auto stop = [&](std::string why) {
+    R.decision = std::move(why);
     R.steps.push_back("4. " + R.decision);
-    return R;
-  }
+    return finish(f0, fit0, false);
+  };
+  if (rank == 0) return stop("The residual is significant but no candidate could be evaluated; nothing was added.");
   const CandidateResult& best = R.candidates.front();
-  if (!(best.p_value < o.alpha) || !(best.delta_bic < 0)) {
-    R.decision = fmt::format("The residual is significant but the best candidate, {}, does not explain it "
-                             "(p = {:.3g}, delta BIC = {:.3g}); nothing was added: the discrepancy is unexplained "
-                             "by the candidates.", best.candidate.name, best.p_value, best.delta_bic);
-    R.steps.push_back("4. " + R.decision);
-    return R;
-  }
+  if (!(best.p_holm < o.alpha) || !(best.delta_bic < 0))
+    return stop(fmt::format("The residual is significant but the best candidate, {}, does not explain it (p = {:.3g}, "
+                            "Holm-adjusted over {} candidates {:.3g}, delta BIC = {:.3g}); nothing was added: the "
+                            "discrepancy is unexplained by the candidates.", best.candidate.name, best.p_value,
+                            R.screened, best.p_holm, best.delta_bic));
   if (best.candidate.kind == CandidateKind::Transform && std::isfinite(best.candidate.named_value) &&
       !best.named_value_in_ci) {
     // The family fits, but far from the transform the name states (e.g. "log" with lambda-hat = 2.9): the named
     // transform itself is not what the data show, and the trace does not swap in another one silently.
-    R.decision = fmt::format("The best candidate family is {}'s, but at strength {:.4g} (95% [{:.4g}, {:.4g}]), which "
-                             "excludes the named value {:g}: {} itself does not explain the residual; nothing was "
-                             "added (try boxcox for a free power).", best.candidate.name, best.strength, best.ci_low,
-                             best.ci_high, best.candidate.named_value, best.candidate.name);
-    R.steps.push_back("4. " + R.decision);
-    return R;
+    return stop(fmt::format("The best candidate family is {}'s, but at strength {:.4g} (95% [{:.4g}, {:.4g}]), which "
+                            "excludes the named value {:g}: {} itself does not explain the residual; nothing was "
+                            "added (try boxcox for a free power).", best.candidate.name, best.strength, best.ci_low,
+                            best.ci_high, best.candidate.named_value, best.candidate.name));
   }
-  if (!(best.loo_rmse < R.error_before.loo_rmse)) {
-    R.decision = fmt::format("{} fits better in-sample (p = {:.3g}) but does not improve the leave-one-condition-out "
-                             "RMSE ({:.4g} vs {:.4g}{}); nothing was added.", best.candidate.name, best.p_value,
-                             best.loo_rmse, R.error_before.loo_rmse,
-                             best.loo_estimable ? "" : ": not estimable with some condition left out");
-    R.steps.push_back("4. " + R.decision);
-    return R;
+  if (is_confounded(best, o)) {
+    R.attribution = "confounded";
+    const Confounding sep = separating_run(best, m, d);
+    return stop(fmt::format("{} explains the residual (p = {:.3g}) but is confounded with the declared model: {}. "
+                            "Nothing was added.", best.candidate.name, best.p_value, sep.advice));
+  }
+  if (!(best.loo_rmse < R.error_before.loo_rmse))
+    return stop(fmt::format("{} fits better in-sample (p = {:.3g}) but does not improve the leave-one-condition-out "
+                            "RMSE ({:.4g} vs {:.4g}{}); nothing was added.", best.candidate.name, best.p_value,
+                            best.loo_rmse, R.error_before.loo_rmse,
+                            best.loo_estimable ? "" : ": not estimable with some condition left out"));
+  if (o.influence_check) {
+    R.influence = influence_check(best, m, d, o, std::max(1, R.screened));
+    R.steps.push_back("4a. " + R.influence.message);
+    if (R.influence.checked && !R.influence.survives)
+      return stop(fmt::format("{} explains the residual only with observation {}{} (Cook's D = {:.3g}): without it "
+                              "p = {:.3g} (Holm {:.3g}); nothing was added. Check and re-run that run.",
+                              best.candidate.name, R.influence.observation + 1,
+                              R.influence.source_row ? fmt::format(" (data row {})", R.influence.source_row) : "",
+                              R.influence.cooks_distance, R.influence.p_without, R.influence.p_holm_without));
   }
   R.added = best.candidate.name;
   R.attribution = "unique";
@@ -272,11 +310,12 @@ TraceResult run_trace(const TraceData& d, const SurrogateModel& m, const std::ve
   }
   std::string alt;
   for (const auto& a : R.alternatives) alt += (alt.empty() ? "" : ", ") + a;
-  R.decision = fmt::format("Added {} (strength {:.4g}, 95% [{:.4g}, {:.4g}]{}): leave-one-condition-out RMSE {:.4g} -> "
-                           "{:.4g}.{}", best.candidate.name, best.strength, best.ci_low, best.ci_high,
+  R.decision = fmt::format("Added {} (strength {:.4g}, 95% [{:.4g}, {:.4g}]{}; Holm-adjusted p = {:.3g}): "
+                           "leave-one-condition-out RMSE {:.4g} -> {:.4g}.{}", best.candidate.name, best.strength,
+                           best.ci_low, best.ci_high,
                            best.strength_used != best.strength
                                ? fmt::format("; the model uses the named value {:g}", best.strength_used) : "",
-                           R.error_before.loo_rmse, R.error_after.loo_rmse,
+                           best.p_holm, R.error_before.loo_rmse, R.error_after.loo_rmse,
                            R.attribution == "not_separable"
                                ? fmt::format(" The attribution is NOT unique: {} explains these data as well (not "
                                              "separable); see not_separable for the run that would tell them apart.", alt)
@@ -285,7 +324,7 @@ TraceResult run_trace(const TraceData& d, const SurrogateModel& m, const std::ve
   if (R.error_after.lack_of_fit.testable)
     R.steps.push_back(fmt::format("5. after: lack of fit p = {:.4g} ({})", R.error_after.lack_of_fit.p_value,
                                   R.error_after.lack_of_fit.p_value < o.alpha ? "still significant" : "within noise"));
-  return R;
+  return finish(f1, fit1, true);
 }
 
 }  // namespace granum::trace

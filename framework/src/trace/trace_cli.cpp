@@ -25,8 +25,9 @@ const char* trace_usage() {
   return R"(usage:
   granum trace --data DATA.csv --factors A,B --response COL[,COL2,...] [--model quadratic]
                --candidates A3,B3,A2B,AB2,tan_deg,log,sqrt,boxcox,drift,covariate:NAME
-               [--replicates all|mean] [--run-order COL] [--covariates COL,...] [--alpha 0.05]
-               --json OUT.json [--report OUT.md] [--plot OUT.svg] [--title TEXT]
+               [--replicates all|mean] [--run-order COL] [--run-id COL] [--covariates COL,...]
+               [--alpha 0.05] --json OUT.json [--report OUT.md] [--plot OUT.svg] [--title TEXT]
+      --run-id names a seed / run-id column: observations sharing it are sub-samples of one run (averaged).
       several --response columns are wide replicates: 'all' (default) makes every value one observation
       (long form); 'mean' fits one row mean per row (when the columns are sub-samples of one run).
   granum trace TRACE.toml
@@ -56,7 +57,7 @@ void write_text(const std::string& path, const std::string& content) {
 
 TraceSpec parse_cli(const std::vector<std::string>& args) {
   static const std::vector<std::string> valued = {"data", "factors", "response", "model", "candidates", "replicates",
-                                                  "run-order", "covariates", "alpha", "json", "report", "plot", "title"};
+                                                  "run-order", "run-id", "covariates", "alpha", "json", "report", "plot", "title"};
   std::map<std::string, std::string> opt;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& s = args[i];
@@ -93,6 +94,7 @@ TraceSpec parse_cli(const std::vector<std::string>& args) {
     else throw UsageError("--replicates must be 'all' or 'mean'");
   }
   if (opt.count("run-order")) s.data.run_order = opt["run-order"];
+  if (opt.count("run-id")) s.data.run_id = opt["run-id"];
   if (opt.count("covariates")) s.data.covariates = split_list(opt["covariates"]);
   if (opt.count("alpha")) {
     if (!io::parse_double(opt["alpha"], s.alpha) || !(s.alpha > 0 && s.alpha < 1))

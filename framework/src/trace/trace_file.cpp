@@ -6,6 +6,7 @@
 //   replicates = "all"             # or "mean"
 //   terms = "quadratic"
 //   run_order = "run"              # optional
+//   run_id = "seed"                # optional: observations sharing it are sub-samples of one run
 //   covariates = ["T"]             # optional
 //   alpha = 0.05                   # optional
 //   [output]
@@ -92,6 +93,7 @@ TraceSpec read_trace_file(const std::string& path) {
   const std::string terms = get_string(path, *model, "terms", false, mr);
   if (!terms.empty()) s.model = terms;
   s.data.run_order = get_string(path, *model, "run_order", false, mr);
+  s.data.run_id = get_string(path, *model, "run_id", false, mr);
   s.data.covariates = get_strings(path, *model, "covariates", false, mr);
   if (const toml::node* a = model->get("alpha")) {
     if (!a->is_number()) fail(path, a->source(), "alpha must be a number");

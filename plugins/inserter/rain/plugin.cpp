@@ -87,6 +87,16 @@ class RainInserter final : public Inserter {
     }
   }
   bool active(Real) const override { return placed_ < count_; }
+  // The class sequence, drum and box are recomputed from the seed and the scenario on the next insert() call.
+  void save_state(ByteWriter& w) const override {
+    w.put<std::uint64_t>(placed_);
+    w.put(reported_);
+  }
+  void load_state(ByteReader& r, const SimView&) override {
+    placed_ = static_cast<std::size_t>(r.get<std::uint64_t>());
+    r.get(reported_);
+    ready_ = false;
+  }
   Real settle_energy_per_body() const override { return settle_e_; }
   Real max_settle_time() const override { return settle_t_; }
   void set_shape(std::string s) { shape_ = std::move(s); }

@@ -120,6 +120,10 @@ class RandomInserter final : public Inserter {
   bool done_ = false;
 
  public:
+  void save_state(ByteWriter& w) const override { w.put(done_); }
+  void load_state(ByteReader& r, const SimView&) override { r.get(done_); }
+
+ public:
   void set_shape(std::string s) { shape_ = std::move(s); }
 };
 

@@ -105,6 +105,46 @@ class AorObserver final : public Observer {
   }
 
   std::map<std::string, Real> results() const override { return res_; }
+  // The samples' numbers (their pictures are already on disk); the drum is looked up again.
+  void save_state(ByteWriter& w) const override {
+    w.put(t0_);
+    w.put(fill_);
+    w.put(solid_);
+    w.put(failure_);
+    w.put<std::uint64_t>(taken_.size());
+    for (const auto& s : taken_) {
+      w.put(s.time);
+      w.put(s.r.ok);
+      w.put(s.r.angle_deg);
+      w.put(s.r.slope);
+      w.put(s.r.intercept);
+      w.put(s.r.r_squared);
+      w.put<std::uint64_t>(s.r.points_used);
+      w.put<std::uint64_t>(s.r.particles_in_slab);
+      w.put(s.r.message);
+      w.put(s.picture);
+    }
+  }
+  void load_state(ByteReader& r, const SimView& v) override {
+    r.get(t0_);
+    r.get(fill_);
+    r.get(solid_);
+    r.get(failure_);
+    taken_.resize(static_cast<std::size_t>(r.get<std::uint64_t>()));
+    for (auto& s : taken_) {
+      r.get(s.time);
+      r.get(s.r.ok);
+      r.get(s.r.angle_deg);
+      r.get(s.r.slope);
+      r.get(s.r.intercept);
+      r.get(s.r.r_squared);
+      s.r.points_used = static_cast<decltype(s.r.points_used)>(r.get<std::uint64_t>());
+      s.r.particles_in_slab = static_cast<decltype(s.r.particles_in_slab)>(r.get<std::uint64_t>());
+      r.get(s.r.message);
+      r.get(s.picture);
+    }
+    drum_ = drum::find(v, wall_);
+  }
   std::string failure() const override { return failure_; }
 
  private:

@@ -42,6 +42,22 @@ class EnergyObserver final : public Observer {
     res_["coordination_number_mean"] = n_avg_ ? cn_sum_ / n_avg_ : std::nan("");
   }
   std::map<std::string, Real> results() const override { return res_; }
+  void save_state(ByteWriter& w) const override {
+    w.put(t0_);
+    w.put(rows_);
+    w.put(since_write_);
+    w.put(last_step_);
+    w.put(cn_sum_);
+    w.put(n_avg_);
+  }
+  void load_state(ByteReader& r, const SimView&) override {
+    r.get(t0_);
+    r.get(rows_);
+    r.get(since_write_);
+    r.get(last_step_);
+    r.get(cn_sum_);
+    r.get(n_avg_);
+  }
 
  private:
   static Real cn(const SimView& v) {

@@ -100,6 +100,27 @@ class RegimeObserver final : public Observer {
                  name_, last_bow_, last_s_);
   }
   std::map<std::string, Real> results() const override { return res_; }
+  void save_state(ByteWriter& w) const override {
+    w.put(t0_);
+    w.put(bed_);
+    w.put(froude_);
+    w.put(last_bow_);
+    w.put(last_s_);
+    w.put(checks_);
+    w.put(flat_);
+    w.put(rows_);
+  }
+  void load_state(ByteReader& r, const SimView& v) override {
+    r.get(t0_);
+    r.get(bed_);
+    r.get(froude_);
+    r.get(last_bow_);
+    r.get(last_s_);
+    r.get(checks_);
+    r.get(flat_);
+    r.get(rows_);
+    drum_ = drum::find(v, wall_);
+  }
 
  private:
   std::string name_;

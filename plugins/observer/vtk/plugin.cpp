@@ -40,6 +40,20 @@ class VtkObserver final : public Observer {
     if (pvd_ && log_) log_->info("observers.{}: {} frames in {} ({})", name_, frames_, (v.output_dir / dir_).string(), pvd_->path().string());
   }
   std::map<std::string, Real> results() const override { return {{"frames", static_cast<Real>(frames_)}}; }
+  void save_state(ByteWriter& w) const override {
+    w.put(frames_);
+    w.put(last_step_);
+    w.put(pvd_ != nullptr);
+    if (pvd_) pvd_->save_state(w);
+  }
+  void load_state(ByteReader& r, const SimView& v) override {
+    r.get(frames_);
+    r.get(last_step_);
+    if (r.get<bool>()) {
+      pvd_ = std::make_unique<PvdCollection>(v.output_dir / pvd_name_);
+      pvd_->load_state(r);
+    }
+  }
 
  private:
   void write(const SimView& v) {

@@ -143,3 +143,24 @@ TEST_CASE("trace CLI: bad input is reported with its location and exit status 2"
   CHECK(c.err.find("t2.toml:1:") != std::string::npos);
   fs::remove_all(d);
 }
+
+TEST_CASE("trace CLI: --run-id makes observations of one seed one run", "[trace][cli][robust]") {
+  const fs::path d = temp_dir("runid");
+  const auto data = synth::generate(
+      9, 3, [](double a, double b, int) { return synth::quadratic(a, b); },
+      [](double m, std::mt19937_64& rng) { return m + 0.5 * synth::gauss(rng); });
+  std::string s = "A,B,seed,y\n";
+  for (int i = 0; i < data.n(); ++i)
+    s += fmt::format("{},{},{},{}\n", data.x(i, 0), data.x(i, 1), 100 + static_cast<int>((*data.run_order)(i)), data.y(i));
+  write(d / "long.csv", s);
+  const auto c = run({"--data", (d / "long.csv").string(), "--factors", "A,B", "--response", "y", "--run-id", "seed",
+                      "--candidates", "A3,B3", "--json", (d / "t.json").string()});
+  INFO(c.err);
+  REQUIRE(c.rc == 0);
+  const auto j = nlohmann::json::parse(slurp(d / "t.json"));
+  CHECK(j["pseudo_replication"]["detected"].get<bool>());
+  CHECK(j["pseudo_replication"]["reason"] == "run_id");
+  CHECK(j["pseudo_replication"]["n_before"] == 39);
+  CHECK(j["n_observations"] == 13);
+  fs::remove_all(d);
+}

@@ -4,6 +4,7 @@
 #include <random>
 
 #include "granum/api/sim_view.hpp"
+#include "granum/core/byte_stream.hpp"
 #include "granum/export.hpp"
 
 namespace granum {
@@ -29,6 +30,9 @@ class GRANUM_API Inserter {
   // After the initial insertion, settle until the kinetic energy per body falls below this (J); 0 = no settling.
   virtual Real settle_energy_per_body() const { return 0; }
   virtual Real max_settle_time() const { return 0; }
+  // Checkpoints: the inserter's progress (e.g. how many bodies rain has placed); see Observer::save_state.
+  virtual void save_state(ByteWriter&) const {}
+  virtual void load_state(ByteReader&, const SimView&) {}
 };
 
 }  // namespace granum

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "granum/api/sim_view.hpp"
+#include "granum/core/byte_stream.hpp"
 #include "granum/export.hpp"
 
 namespace granum {
@@ -21,6 +22,12 @@ class GRANUM_API Observer {
   virtual std::map<std::string, Real> results() const { return {}; }
   // A failed check (e.g. mass tolerance exceeded): non-empty message makes the run exit with code 3.
   virtual std::string failure() const { return {}; }
+  // Checkpoints: everything the observer accumulated since on_start (samples, counters, t0) so that a run restarted
+  // from a checkpoint continues exactly as the uninterrupted one; on_start is NOT called again after load_state.
+  // load_state gets the restored simulation's view (to look up walls again, as on_start would). An observer that
+  // keeps nothing between calls keeps the defaults. Read back exactly what was written: the engine checks.
+  virtual void save_state(ByteWriter&) const {}
+  virtual void load_state(ByteReader&, const SimView&) {}
 };
 
 }  // namespace granum

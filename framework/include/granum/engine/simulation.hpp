@@ -18,6 +18,7 @@
 #include "granum/api/observer.hpp"
 #include "granum/api/sim_view.hpp"
 #include "granum/api/wall.hpp"
+#include "granum/core/byte_stream.hpp"
 #include "granum/export.hpp"
 #include "granum/owned.hpp"
 
@@ -34,6 +35,23 @@ struct Progress {
   long long n_contacts = 0;
 };
 
+// Instability detection (issue 8): every `every` steps, and before every checkpoint, the engine checks for
+// non-finite state, a body outside the domain, an overlap deeper than `max_overlap_fraction` of the sphere radius,
+// and a kinetic-energy jump; a failed check throws SimulationError naming the step, the body, its position and the
+// likely cause, so no checkpoint of a broken state is ever written.
+struct HealthChecks {
+  long long every = 1000;             // steps between checks; 0 = off
+  Real max_overlap_fraction = 1.0;    // of the smaller radius (of the sphere for wall contacts): at 1 the smaller
+                                      // centre reaches the other surface and the contact normal means nothing
+  Real energy_jump = 100;             // kinetic energy may not grow by more than this factor between two checks ...
+  // ... beyond the energy the whole bed would gain falling the domain's diagonal (so a settled bed set in motion
+  // never trips it)
+  Real domain_margin = 0.25;          // the domain: bounding box of the walls and the initial bed, grown by this
+                                      // fraction of its diagonal on every side; no walls = no domain check
+};
+
+class Simulation;
+
 struct SimulationSetup {
   MaterialTable materials;
   InteractionTable interactions;
@@ -49,6 +67,7 @@ struct SimulationSetup {
   std::vector<Owned<Observer>> observers;
   std::vector<std::string> observer_names;
   std::vector<Owned<Inserter>> inserters;
+  std::vector<std::string> inserter_names;
   Real dt = 0;                    // fixed step, s (used when dt_rayleigh_fraction == 0)
   Real dt_rayleigh_fraction = 0;  // > 0: dt = fraction * Rayleigh time of the smallest sphere ("rayleigh:0.30")
   Real duration = 0;              // simulated time run() advances, s
@@ -63,6 +82,12 @@ struct SimulationSetup {
   Real progress_interval_s = 10;
   Real hertz_reference_speed = 1.0;  // m/s, for the logged Hertz collision-time estimate
   int contact_chunk = 2048;          // contacts per batch / thread chunk
+  HealthChecks checks;
+  // Called at step boundaries of settling and of run() every `checkpoint_interval` of simulated time (rounded to
+  // whole steps; after the observers of that step and after the health check passed) with the simulation, for
+  // granum/engine/checkpoint.hpp to save. 0 = never.
+  Real checkpoint_interval = 0;
+  std::function<void(const Simulation&)> checkpoint;
 };
 
 struct Energies {
@@ -115,6 +140,19 @@ class GRANUM_API Simulation final : public InsertionTarget {
   std::map<std::string, Real> results() const;
   // Failure messages of observers ("<name>: message"); empty = all checks passed.
   std::vector<std::string> failures() const;
+
+  // --- checkpoints: the complete dynamic state (bodies, spheres, neighbour and contact lists with history, the
+  // RNG, the run's phase and step counters, every observer's and inserter's state). load_state() needs a Simulation
+  // built from the same scenario; after it, insert_initial() and run() continue where the saved run was, and the
+  // run ends bit for bit as the uninterrupted one (the contact list is restored, not rebuilt, so every sum is
+  // taken in the same order).
+  void save_state(ByteWriter& out) const;
+  void load_state(ByteReader& in);
+  // FNV-1a hash of the bodies' positions, orientations, velocities and angular momenta plus time and step: two
+  // runs with the same digest ended in the same state bit for bit.
+  std::uint64_t state_digest() const;
+  // Runs the instability checks now (throws SimulationError).
+  void check_health() const;
 
   // --- state
   const ParticleState& state() const;

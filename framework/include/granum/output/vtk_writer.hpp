@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "granum/core/byte_stream.hpp"
 #include "granum/core/types.hpp"
 #include "granum/geometry/triangle_mesh.hpp"
 
@@ -47,6 +48,23 @@ class PvdCollection {
   std::string text() const;
   const std::filesystem::path& path() const { return path_; }
   std::size_t size() const { return entries_.size(); }
+  // Checkpoints: the recorded datasets (the files themselves are already on disk).
+  void save_state(ByteWriter& w) const {
+    w.put<std::uint64_t>(entries_.size());
+    for (const auto& e : entries_) {
+      w.put(e.time);
+      w.put(e.part);
+      w.put(e.file);
+    }
+  }
+  void load_state(ByteReader& r) {
+    entries_.resize(static_cast<std::size_t>(r.get<std::uint64_t>()));
+    for (auto& e : entries_) {
+      r.get(e.time);
+      r.get(e.part);
+      r.get(e.file);
+    }
+  }
 
  private:
   struct Entry {

@@ -48,6 +48,8 @@ struct Scenario {
   toml::table merged;           // after extends and --set (what the user wrote)
   OverrideMap overrides;
   ParamTable simulation;
+  ParamTable checkpoint;  // [checkpoint] interval, keep, directory
+  ParamTable checks;      // [checks] instability detection
   TimeStepSpec dt;
   MaterialTable materials;
   std::map<std::string, SourceLocation> material_where;

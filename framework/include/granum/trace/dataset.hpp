@@ -24,6 +24,9 @@ struct TraceData {
   std::optional<Eigen::VectorXd> run_order;            // per observation
   std::map<std::string, Eigen::VectorXd> covariates;   // per observation
   std::vector<int> source_row;       // per observation: 1-based data row in the file it came from (0 if none)
+  // per observation: the independent run it came from (a seed or run-id column); empty when not declared.
+  // Observations sharing a run are sub-samples of one run, not replicates (pseudo-replication).
+  std::vector<long> run_id;
 
   int n() const { return static_cast<int>(y.size()); }
   int groups() const { return static_cast<int>(conditions.rows()); }
@@ -35,6 +38,9 @@ struct TraceData {
 // replicate_groups). Throws std::invalid_argument on size mismatch or non-finite values.
 TraceData make_trace_data(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, std::vector<std::string> factors,
                           std::string response = "y");
+
+// The observations listed in `rows` (conditions regrouped, run order, covariates, source rows and run ids kept).
+TraceData select_rows(const TraceData& d, const std::vector<int>& rows);
 
 // How wide replicate columns (several response columns) become observations.
 enum class ReplicateMode {
@@ -49,6 +55,7 @@ struct DataSpec {
   ReplicateMode replicates = ReplicateMode::All;
   std::string run_order;               // column name or empty
   std::vector<std::string> covariates;
+  std::string run_id;                  // column naming the independent run (a seed or run id), or empty
 };
 
 // Reads a CSV. Every bad cell or missing column throws granum::io::CsvError ("file:line:column: error: ...").

@@ -3,6 +3,7 @@
 // noise, trace the residual to candidate effects, add the best one only if it improves leave-one-condition-out
 // error, and report the error before and after. Every step's numbers are kept in TraceResult so that the JSON,
 // Markdown and SVG writers (trace_report.hpp) only format.
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,6 +20,14 @@ struct TraceOptions {
   double collinear_cos = 0.95;         // |cos| of two signatures above which the candidates are not separable
   double ambiguous_delta_bic = 2.0;    // a not-separable rival within this much BIC makes the attribution ambiguous
   double level = 0.95;                 // of strength intervals
+  // Robustness (issue 9, "a trace that does not fool itself"; docs/trace.md).
+  int confirm_max = 12;                // joint refits for at most this many candidates, best score statistic first
+  bool influence_check = true;         // the evidence must survive deleting the most influential run (Cook's D)
+  double vif_limit = 10.0;             // a linear candidate with VIF >= this vs the declared terms is confounded
+  bool detect_pseudo_replication = true;
+  double pseudo_alpha = 0.01;          // level of the within-run vs between-run spread test
+  bool fit_weights = true;             // heteroscedastic noise: gate on the weighted lack-of-fit test
+  int discrepancy_conditions = 3;      // conditions listed as "where" in an unexplained discrepancy
 };
 
 // Lack-of-fit F test of a fit against pure error: the saturated model (one mean per condition, plus the same
@@ -67,6 +76,78 @@ struct CandidateResult {
   double df1 = 1, df2 = 0;             // of the F test
   double loo_rmse = 0;                 // leave-one-condition-out RMSE with this candidate on
   bool loo_estimable = true;
+  // Screen: score (Lagrange-multiplier) test from the declared fit alone, chi2 with 1 df; Holm over the family.
+  bool screened = false;               // a score statistic could be computed
+  double score_statistic = 0, score_p = 1, score_p_holm = 1;
+  double p_holm = 1;                   // Holm-adjusted p of the confirming test (joint refit) over the family
+  // Confounding with the declared terms (linear candidates only; NaN for transforms).
+  double vif = 0;                      // 1/(1 - R^2) of the candidate column on the declared columns
+  double max_cos_declared = 0;         // largest |cos| of the centred candidate column with a declared term
+  std::string closest_declared;        // that term
+};
+
+// A candidate confounded with the declared model (VIF >= limit or near-collinear with a declared term): the trace
+// refuses to attribute a residual to it and names the run that would separate them.
+struct Confounding {
+  std::string candidate, declared_term;
+  double vif = 0, cos = 0;
+  bool has_condition = false;
+  Eigen::VectorXd condition;           // actual factor values of the separating run
+  double column_value = std::numeric_limits<double>::quiet_NaN();  // drift/covariate value of that run (NaN: term)
+  double variance_reduction = 0;       // relative reduction of Var(strength) by that one run
+  std::string advice;
+};
+
+// The deletion check of the candidate about to be added.
+struct InfluenceCheck {
+  bool checked = false;
+  int observation = -1, source_row = 0;  // the most influential run (Cook's distance in the candidate model)
+  double cooks_distance = 0;
+  double p_without = 1, p_holm_without = 1, delta_bic_without = 0;
+  bool survives = true;
+  std::string message;
+};
+
+// A run whose externally studentised residual (final model) exceeds the Bonferroni threshold.
+struct Outlier {
+  int observation = -1, source_row = 0, condition = -1;
+  double residual = 0, t = 0, threshold = 0, p_bonferroni = 1;
+  std::string advice;
+};
+
+struct PseudoReplication {
+  bool checked = false, detected = false;
+  std::string reason;                  // "run_id" (observations share a declared run/seed) or "spread"
+  int runs = 0, n_before = 0;          // independent runs; observations before averaging
+  double within_sd = 0, between_sd = 0;  // within-run sd; sd of run means within conditions
+  double f = 0, p_value = 1, df1 = 0, df2 = 0;  // between-run vs within-run mean squares at replicated conditions
+  bool averaged = false;               // the trace ran on run means
+  std::string message;
+};
+
+struct Heteroscedasticity {
+  bool testable = false, detected = false;
+  double f = 0, p_value = 1, df1 = 0, df2 = 0;  // Brown-Forsythe (Levene on |y - median|) across conditions
+  double sd_ratio = 0;                 // largest / smallest condition sd (conditions with n >= 2)
+  bool weighted = false;               // the gate used the weighted lack-of-fit test
+  LackOfFit weighted_lack_of_fit;      // weights 1/sigma^2(x), log-variance fitted on main effects and squares
+  std::string message;
+};
+
+struct DiscrepancyLocation {
+  int condition = -1;
+  Eigen::VectorXd x;                   // actual factor values
+  double residual = 0;                 // mean measured - mean predicted
+  double z = 0;                        // standardised: residual / its sd under the model (pure-error sd)
+};
+
+// The residual stays significant and no candidate explains it: size and where in factor space.
+struct Unexplained {
+  bool present = false;
+  double size_rms = 0;                 // sqrt(max(0, SS_LOF - df_LOF * MS_PE) / n): RMS discrepancy beyond noise
+  double size_relative = 0;            // size_rms / pure-error sd
+  std::vector<DiscrepancyLocation> where;  // largest |z| first
+  std::string advice;
 };
 
 struct NotSeparable {
@@ -99,9 +180,17 @@ struct TraceResult {
   bool significant = false;
   std::vector<CandidateResult> candidates;  // in ranking order (evaluated first), then not evaluated
   std::vector<NotSeparable> not_separable;
+  std::vector<Confounding> confounded;  // linear candidates confounded with the declared terms
+  int screened = 0, refitted = 0;      // candidates screened by the score test; confirmed by a joint refit
+  PseudoReplication pseudo_replication;
+  Heteroscedasticity heteroscedasticity;
+  InfluenceCheck influence;
+  std::vector<Outlier> outliers;
+  Unexplained unexplained;
 
   std::optional<std::string> added;    // name of the added candidate
-  std::string attribution = "none";    // "unique", "not_separable" (a rival explains the residual as well), "none"
+  std::string attribution = "none";    // "unique", "not_separable" (a rival explains the residual as well),
+                                       // "confounded" (refused: confounded with a declared term), "none"
   std::vector<std::string> alternatives;  // rivals that make the attribution ambiguous
   std::string decision;                // one sentence: why something was or was not added
 

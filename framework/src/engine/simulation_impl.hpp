@@ -1,0 +1,149 @@
+#pragma once
+// The engine's private state (Simulation::Impl), shared by the files of framework/src/engine that implement it:
+// simulation.cpp (setup, neighbours, forces, stepping), simulation_state.cpp (checkpoint state, digest) and
+// health_check.cpp (instability detection). Not installed: plugins never see it.
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <unordered_map>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "granum/engine/simulation.hpp"
+
+namespace granum {
+
+namespace engine_detail {
+
+struct Scratch {
+  std::vector<ContactIn> in;
+  std::vector<ContactOut> out;
+  std::vector<Real> hist;
+  std::vector<Index> slot;
+};
+
+inline int thread_id() {
+#ifdef _OPENMP
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
+
+// Sets the OpenMP team size for regions opened by plugins called from here (integrators), restoring it after.
+struct ThreadGuard {
+  int previous = 1;
+  explicit ThreadGuard(int n) {
+#ifdef _OPENMP
+    previous = omp_get_max_threads();
+    omp_set_num_threads(n);
+#else
+    (void)n;
+#endif
+  }
+  ~ThreadGuard() {
+#ifdef _OPENMP
+    omp_set_num_threads(previous);
+#endif
+  }
+  ThreadGuard(const ThreadGuard&) = delete;
+  ThreadGuard& operator=(const ThreadGuard&) = delete;
+};
+
+inline bool key_less(Index a0, Index a1, Index b0, Index b1) { return a0 < b0 || (a0 == b0 && a1 < b1); }
+
+}  // namespace engine_detail
+
+using namespace engine_detail;
+
+struct Simulation::Impl {
+  SimulationSetup s;
+  ParticleState st;
+  std::vector<const Wall*> wall_ptrs;
+  std::vector<std::vector<Index>> wall_part_mat;
+  mutable SimView view;
+  Real dt = 0, t_rayleigh = std::numeric_limits<Real>::infinity(), skin = 0, cell = 0, r_max = 0;
+  Real time = 0;
+  long long step = 0;
+  int threads = 1;
+  int H = 0;
+  int chunk = 2048;
+  Index nm = 0;
+  bool second_order = true;
+
+  // per sphere
+  std::vector<Vec3> sF, sT, x_build;
+  std::vector<std::uint8_t> lone;  // the sphere is its body's only sphere, at the COM (sphere centre = body x)
+  std::vector<int> ccount;
+  // contact slots: [0, P) sphere pairs sorted by (i, j); [P, P + W) wall candidates, grouped by wall, each group
+  // sorted by (sphere, feature)
+  std::vector<Index> pi, pj;
+  std::vector<WallCandidate> wc;
+  std::vector<std::size_t> wall_begin;  // size walls + 1, offsets into wc
+  std::vector<WallContactGeom> wg;
+  std::vector<Real> hist;
+  std::vector<Vec3> oF, oTi, oTj;
+  std::vector<std::uint8_t> touch;  // 1 touching; 0 not touching and history zero; 2 not evaluated since the rebuild
+  std::vector<std::size_t> wall_cut;  // scratch of compute_forces (no allocation in the step loop)
+  std::vector<Index> csr_start, csr_e;  // csr_e: slot * 2 + role (0: sphere is i, 1: sphere is j)
+  std::vector<Real> wall_travel;
+  bool need_rebuild = true;
+  bool forces_valid = false;
+  long long n_rebuilds = 0, n_pp = 0, n_pw = 0;
+  std::vector<Scratch> scratch;
+  // linked cells
+  std::vector<Index> cell_start, cell_items, sphere_cell;
+  std::vector<std::vector<std::pair<Index, Index>>> block_pairs;
+  // insertion hash
+  std::unordered_map<std::uint64_t, std::vector<Index>> ins_hash;
+  long long ins_hash_step = -1;
+  std::size_t ins_hash_n = 0;
+  Real ins_cell = 1;
+  std::mt19937_64 rng;
+  // Where the run is, so that a restored checkpoint continues the same loop: 0 nothing inserted yet, 1 settling,
+  // 2 inserted and settled, 3 in run(), 4 run() finished.
+  int phase = 0;
+  long long settle_k = 0;                // steps taken while settling
+  Real settle_e = 0, settle_t_end = 0;   // settling target (J per body) and time limit
+  long long run_start_step = 0, run_steps = 0;
+  // instability checks
+  Vec3 domain_lo = Vec3::Constant(-std::numeric_limits<Real>::infinity());
+  Vec3 domain_hi = Vec3::Constant(std::numeric_limits<Real>::infinity());
+  mutable Real ke_last = -1;                     // kinetic energy at the last check (< 0: none yet)
+  mutable long long ke_last_step = 0;
+  long long checkpoint_every = 0;        // steps, from setup.checkpoint_interval
+
+  std::size_t P() const { return pi.size(); }
+  // Threads for a loop of `work` items: small loops run serially (a team costs more than they do).
+  int nt(std::size_t work) const { return work >= static_cast<std::size_t>(chunk) ? threads : 1; }
+  std::size_t nslots() const { return pi.size() + wc.size(); }
+
+  void prepare_shapes();
+  void compute_time_step();
+  // Sphere centres from the bodies. With measure = true it also records the largest squared displacement since the
+  // last neighbour build (fused with the rebuild check of the next compute_forces: one pass, one parallel region).
+  void update_spheres(bool measure = false);
+  Real disp2 = 0;
+  bool disp_valid = false;
+  void compute_forces(Real t_force);
+  bool check_rebuild();
+  void rebuild();
+  void build_csr();                      // per-sphere (slot, role) lists from pi, pj, wc (rebuild, restore)
+  void define_domain();                  // bounding box of the walls and the bed for the domain check
+  void maybe_check(bool force) const;    // the health check when due (or forced), throws SimulationError
+  void maybe_checkpoint(const Simulation& self) const;
+  void process_chunk(std::size_t begin, std::size_t end, Scratch& sc, const StepContext& ctx);
+  void fill_view() const;
+  std::uint64_t hash_key(const Vec3& x) const {
+    const auto q = [&](Real v) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / ins_cell)) + (1 << 20)) & 0x1FFFFF; };
+    return (q(x.x()) << 42) | (q(x.y()) << 21) | q(x.z());
+  }
+  void refresh_ins_hash();
+};
+
+}  // namespace granum

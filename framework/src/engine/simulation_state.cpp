@@ -1,0 +1,280 @@
+// Checkpoint state of the engine: what Simulation::save_state writes and load_state reads back, in one order. The
+// neighbour/contact lists are saved as they are (not rebuilt on load) because their order fixes the order of every
+// force sum: a rebuilt list with the same pairs in another order would change the last bits of the result.
+#include <fmt/format.h>
+
+#include <sstream>
+
+#include "simulation_impl.hpp"
+
+namespace granum {
+
+namespace {
+
+// Writes/reads one plugin's state as a nested blob under its name, so that a plugin whose reader consumes too
+// little or too much is named instead of shifting everything after it.
+template <class T>
+void save_plugins(ByteWriter& w, const std::vector<Owned<T>>& objs, const std::vector<std::string>& names) {
+  w.put<std::uint64_t>(objs.size());
+  for (std::size_t k = 0; k < objs.size(); ++k) {
+    ByteWriter inner;
+    objs[k]->save_state(inner);
+    w.put(names[k]);
+    w.put(inner.bytes());
+  }
+}
+
+template <class T>
+void load_plugins(ByteReader& r, std::vector<Owned<T>>& objs, const std::vector<std::string>& names,
+                  const char* what, const SimView& view) {
+  const auto n = r.get<std::uint64_t>();
+  if (n != objs.size())
+    throw CheckpointError(fmt::format("checkpoint has {} {}s, the scenario {}", n, what, objs.size()));
+  for (std::size_t k = 0; k < objs.size(); ++k) {
+    std::string name, blob;
+    r.get(name);
+    r.get(blob);
+    if (name != names[k])
+      throw CheckpointError(fmt::format("checkpoint {} {} is '{}', the scenario's is '{}'", what, k, name, names[k]));
+    ByteReader inner(blob);
+    try {
+      objs[k]->load_state(inner, view);
+    } catch (const CheckpointError& e) {
+      throw CheckpointError(fmt::format("{} '{}': {}", what, name, e.what()));
+    }
+    if (!inner.at_end())
+      throw CheckpointError(fmt::format("{} '{}' read {} bytes less than it saved: its state layout changed", what,
+                                        name, inner.remaining()));
+  }
+}
+
+void require(bool ok, const char* what) {
+  if (!ok) throw CheckpointError(std::string("checkpoint state is inconsistent: ") + what);
+}
+
+std::uint64_t fnv1a(std::uint64_t h, const void* data, std::size_t n) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= p[i];
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+template <class T>
+std::uint64_t fnv1a(std::uint64_t h, const std::vector<T>& v) {
+  return fnv1a(h, v.data(), v.size() * sizeof(T));
+}
+
+}  // namespace
+
+void Simulation::save_state(ByteWriter& w) const {
+  const Impl& m = *p_;
+  w.section("engine");
+  w.put(m.step);
+  w.put(m.time);
+  w.put(m.dt);
+  w.put(m.phase);
+  w.put(m.settle_k);
+  w.put(m.settle_e);
+  w.put(m.settle_t_end);
+  w.put(m.run_start_step);
+  w.put(m.run_steps);
+  w.put(m.need_rebuild);
+  w.put(m.forces_valid);
+  w.put(m.n_rebuilds);
+  w.put(m.n_pp);
+  w.put(m.n_pw);
+  w.put(m.domain_lo);
+  w.put(m.domain_hi);
+  w.put(m.ke_last);
+  w.put(m.ke_last_step);
+  w.put<std::uint64_t>(m.s.shapes.size());
+  w.put<std::int32_t>(m.H);
+  const auto& b = m.st.bodies;
+  w.section("bodies");
+  w.put(b.x);
+  w.put(b.v);
+  w.put(b.q);
+  w.put(b.L);
+  w.put(b.omega);
+  w.put(b.force);
+  w.put(b.torque);
+  w.put(b.mass);
+  w.put(b.inertia);
+  w.put(b.shape);
+  w.put(b.first_sphere);
+  w.put(b.n_spheres);
+  const auto& sp = m.st.spheres;
+  w.section("spheres");
+  w.put(sp.x);
+  w.put(sp.offset);
+  w.put(sp.radius);
+  w.put(sp.body);
+  w.put(sp.material);
+  w.put(m.lone);
+  w.put(m.sF);
+  w.put(m.sT);
+  w.put(m.ccount);
+  w.put(m.x_build);
+  w.section("contacts");
+  w.put(m.pi);
+  w.put(m.pj);
+  w.put(m.wc);
+  w.put(m.wall_begin);
+  w.put(m.hist);
+  w.put(m.touch);
+  w.put(m.oF);
+  w.put(m.oTi);
+  w.put(m.oTj);
+  w.put(m.wall_travel);
+  w.section("rng");
+  std::ostringstream rs;
+  rs << m.rng;
+  w.put(rs.str());
+  w.section("inserters");
+  save_plugins(w, m.s.inserters, m.s.inserter_names);
+  w.section("observers");
+  save_plugins(w, m.s.observers, m.s.observer_names);
+  w.section("end");
+}
+
+void Simulation::load_state(ByteReader& r) {
+  Impl& m = *p_;
+  r.section("engine");
+  r.get(m.step);
+  r.get(m.time);
+  const Real dt = r.get<Real>();
+  if (dt != m.dt)
+    throw CheckpointError(fmt::format("checkpoint time step {:.17g} s differs from the scenario's {:.17g} s", dt, m.dt));
+  r.get(m.phase);
+  require(m.phase >= 0 && m.phase <= 4, "run phase");
+  r.get(m.settle_k);
+  r.get(m.settle_e);
+  r.get(m.settle_t_end);
+  r.get(m.run_start_step);
+  r.get(m.run_steps);
+  r.get(m.need_rebuild);
+  r.get(m.forces_valid);
+  r.get(m.n_rebuilds);
+  r.get(m.n_pp);
+  r.get(m.n_pw);
+  r.get(m.domain_lo);
+  r.get(m.domain_hi);
+  r.get(m.ke_last);
+  r.get(m.ke_last_step);
+  if (r.get<std::uint64_t>() != m.s.shapes.size())
+    throw CheckpointError("checkpoint was written for a scenario with a different number of shape classes");
+  if (r.get<std::int32_t>() != m.H)
+    throw CheckpointError("checkpoint was written with a contact model keeping a different amount of history");
+  auto& b = m.st.bodies;
+  r.section("bodies");
+  r.get(b.x);
+  r.get(b.v);
+  r.get(b.q);
+  r.get(b.L);
+  r.get(b.omega);
+  r.get(b.force);
+  r.get(b.torque);
+  r.get(b.mass);
+  r.get(b.inertia);
+  r.get(b.shape);
+  r.get(b.first_sphere);
+  r.get(b.n_spheres);
+  const std::size_t nb = b.x.size();
+  for (const auto* v : {&b.v, &b.L, &b.omega, &b.force, &b.torque, &b.inertia}) require(v->size() == nb, "body arrays");
+  require(b.q.size() == nb && b.mass.size() == nb && b.shape.size() == nb && b.first_sphere.size() == nb &&
+              b.n_spheres.size() == nb,
+          "body arrays");
+  auto& sp = m.st.spheres;
+  r.section("spheres");
+  r.get(sp.x);
+  r.get(sp.offset);
+  r.get(sp.radius);
+  r.get(sp.body);
+  r.get(sp.material);
+  r.get(m.lone);
+  r.get(m.sF);
+  r.get(m.sT);
+  r.get(m.ccount);
+  r.get(m.x_build);
+  const std::size_t ns = sp.x.size();
+  require(sp.offset.size() == ns && sp.radius.size() == ns && sp.body.size() == ns && sp.material.size() == ns &&
+              m.lone.size() == ns && m.sF.size() == ns && m.sT.size() == ns && m.ccount.size() == ns &&
+              m.x_build.size() == ns,
+          "sphere arrays");
+  Index next = 0;
+  for (std::size_t k = 0; k < nb; ++k) {
+    require(b.shape[k] >= 0 && static_cast<std::size_t>(b.shape[k]) < m.s.shapes.size(), "body shape class");
+    require(b.first_sphere[k] == next && b.n_spheres[k] > 0, "body sphere ranges");
+    next += b.n_spheres[k];
+  }
+  require(static_cast<std::size_t>(next) == ns, "body sphere ranges");
+  for (std::size_t i = 0; i < ns; ++i)
+    require(sp.body[i] >= 0 && static_cast<std::size_t>(sp.body[i]) < nb && sp.material[i] >= 0 &&
+                sp.material[i] < m.nm,
+            "sphere body/material ids");
+  r.section("contacts");
+  r.get(m.pi);
+  r.get(m.pj);
+  r.get(m.wc);
+  r.get(m.wall_begin);
+  r.get(m.hist);
+  r.get(m.touch);
+  r.get(m.oF);
+  r.get(m.oTi);
+  r.get(m.oTj);
+  r.get(m.wall_travel);
+  const std::size_t nsl = m.pi.size() + m.wc.size();
+  require(m.pj.size() == m.pi.size(), "pair list");
+  for (std::size_t k = 0; k < m.pi.size(); ++k)
+    require(m.pi[k] >= 0 && m.pj[k] >= 0 && static_cast<std::size_t>(m.pi[k]) < ns &&
+                static_cast<std::size_t>(m.pj[k]) < ns,
+            "pair list sphere ids");
+  for (const auto& c : m.wc) require(c.sphere >= 0 && static_cast<std::size_t>(c.sphere) < ns, "wall candidates");
+  require(m.wall_begin.size() == m.wall_ptrs.size() + 1 || (m.wall_begin.empty() && m.wc.empty()), "wall groups");
+  if (!m.wall_begin.empty()) {
+    require(m.wall_begin.front() == 0 && m.wall_begin.back() == m.wc.size(), "wall groups");
+    for (std::size_t w = 0; w + 1 < m.wall_begin.size(); ++w) require(m.wall_begin[w] <= m.wall_begin[w + 1], "wall groups");
+  }
+  require(m.hist.size() == nsl * static_cast<std::size_t>(m.H) && m.touch.size() == nsl && m.oF.size() == nsl &&
+              m.oTi.size() == nsl && m.oTj.size() == nsl,
+          "contact slots");
+  require(m.wall_travel.size() == m.wall_ptrs.size(), "walls");
+  r.section("rng");
+  std::string rs;
+  r.get(rs);
+  std::istringstream ri(rs);
+  ri >> m.rng;
+  if (!ri) throw CheckpointError("checkpoint random-number state is unreadable");
+  // derived data: the per-sphere contact lists, the wall geometry scratch, the walls' pose, the insertion hash
+  m.build_csr();
+  m.wg.assign(m.wc.size(), WallContactGeom{});
+  for (auto& wall : m.s.walls) wall->set_time(m.time);
+  m.ins_hash.clear();
+  m.ins_hash_step = -1;
+  m.ins_hash_n = 0;
+  m.disp_valid = false;
+  m.fill_view();
+  r.section("inserters");
+  load_plugins(r, m.s.inserters, m.s.inserter_names, "inserter", m.view);
+  r.section("observers");
+  load_plugins(r, m.s.observers, m.s.observer_names, "observer", m.view);
+  r.section("end");
+  if (!r.at_end()) throw CheckpointError("checkpoint has trailing bytes after its state");
+}
+
+std::uint64_t Simulation::state_digest() const {
+  const Impl& m = *p_;
+  const auto& b = m.st.bodies;
+  std::uint64_t h = 14695981039346656037ull;
+  h = fnv1a(h, &m.step, sizeof m.step);
+  h = fnv1a(h, &m.time, sizeof m.time);
+  h = fnv1a(h, b.x);
+  h = fnv1a(h, b.q);
+  h = fnv1a(h, b.v);
+  h = fnv1a(h, b.L);
+  return h;
+}
+
+}  // namespace granum

@@ -1,0 +1,147 @@
+// Pseudo-replication. Observations that share a run (a declared seed / run-id column, or the cells of one data
+// row of wide replicate columns) are sub-samples of one run: their spread is not the run-to-run noise that lack of
+// fit must be tested against. Declared run ids always make the run the unit; for data rows the spread decides
+// (between-run mean square far above the within-run one, F test at replicated conditions). Either way the trace
+// then runs on run means: one independent observation per run.
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "granum/study/distributions.hpp"
+#include "trace/robust_internal.hpp"
+
+namespace granum::trace::detail {
+
+namespace {
+// Groups observations by a key within their condition (a run never spans two conditions).
+std::vector<int> group_by(const TraceData& d, const std::vector<long>& key) {
+  std::map<std::pair<int, long>, int> id;
+  std::vector<int> g(static_cast<std::size_t>(d.n()));
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const auto k = std::make_pair(d.condition[i], key[i]);
+    auto it = id.find(k);
+    if (it == id.end()) it = id.emplace(k, static_cast<int>(id.size())).first;
+    g[i] = it->second;
+  }
+  return g;
+}
+}  // namespace
+
+std::vector<int> run_groups(const TraceData& d) {
+  std::vector<long> key;
+  if (!d.run_id.empty()) {
+    key = d.run_id;
+  } else {
+    if (std::any_of(d.source_row.begin(), d.source_row.end(), [](int r) { return r == 0; })) return {};
+    key.assign(d.source_row.begin(), d.source_row.end());
+  }
+  std::vector<int> g = group_by(d, key);
+  const int runs = g.empty() ? 0 : *std::max_element(g.begin(), g.end()) + 1;
+  if (runs == d.n()) return {};
+  return g;
+}
+
+PseudoReplication check_pseudo_replication(const TraceData& d, double alpha) {
+  PseudoReplication p;
+  p.checked = true;
+  p.n_before = d.n();
+  const std::vector<int> g = run_groups(d);
+  if (g.empty()) {
+    p.runs = d.n();
+    p.message = "every observation is its own run";
+    return p;
+  }
+  p.runs = *std::max_element(g.begin(), g.end()) + 1;
+  // Nested one-way layout: runs within conditions, observations within runs.
+  std::vector<double> sum(static_cast<std::size_t>(p.runs), 0.0);
+  std::vector<int> cnt(static_cast<std::size_t>(p.runs), 0), cond(static_cast<std::size_t>(p.runs), 0);
+  for (int i = 0; i < d.n(); ++i) {
+    const auto r = static_cast<std::size_t>(g[static_cast<std::size_t>(i)]);
+    sum[r] += d.y(i);
+    ++cnt[r];
+    cond[r] = d.condition[static_cast<std::size_t>(i)];
+  }
+  double ssw = 0, dfw = 0;
+  for (int i = 0; i < d.n(); ++i) {
+    const auto r = static_cast<std::size_t>(g[static_cast<std::size_t>(i)]);
+    ssw += std::pow(d.y(i) - sum[r] / cnt[r], 2);
+  }
+  for (int c : cnt) dfw += c - 1;
+  std::vector<double> csum(static_cast<std::size_t>(d.groups()), 0.0), cn(static_cast<std::size_t>(d.groups()), 0.0);
+  std::vector<int> cruns(static_cast<std::size_t>(d.groups()), 0);
+  for (std::size_t r = 0; r < sum.size(); ++r) {
+    csum[static_cast<std::size_t>(cond[r])] += sum[r];
+    cn[static_cast<std::size_t>(cond[r])] += cnt[r];
+    ++cruns[static_cast<std::size_t>(cond[r])];
+  }
+  double ssb = 0, ssb_unweighted = 0, dfb = 0;
+  for (std::size_t r = 0; r < sum.size(); ++r) {
+    const auto c = static_cast<std::size_t>(cond[r]);
+    const double dev = sum[r] / cnt[r] - csum[c] / cn[c];
+    ssb += cnt[r] * dev * dev;
+    ssb_unweighted += dev * dev;
+  }
+  for (int k : cruns) dfb += std::max(0, k - 1);
+  p.df1 = dfb;
+  p.df2 = dfw;
+  p.within_sd = dfw > 0 ? std::sqrt(ssw / dfw) : 0.0;
+  p.between_sd = dfb > 0 ? std::sqrt(ssb_unweighted / dfb) : 0.0;
+  if (!d.run_id.empty()) {
+    p.detected = true;
+    p.reason = "run_id";
+    p.message = fmt::format("{} observations come from {} runs (declared run ids): observations of one run are "
+                            "sub-samples, so the run is the unit", d.n(), p.runs);
+  }
+  if (dfb > 0 && dfw > 0 && ssw > 0) {
+    p.f = (ssb / dfb) / (ssw / dfw);
+    p.p_value = study::f_pvalue(p.f, dfb, dfw);
+    if (!p.detected && p.p_value < alpha) {
+      p.detected = true;
+      p.reason = "spread";
+      p.message = fmt::format("the observations of one data row spread far less than repeated runs do (within-run sd "
+                              "{:.3g}, run means {:.3g}; F = {:.3g} on ({:g}, {:g}) df, p = {:.3g}): they are "
+                              "sub-samples of one run, so the run is the unit", p.within_sd, p.between_sd, p.f, dfb,
+                              dfw, p.p_value);
+    }
+  }
+  if (!p.detected)
+    p.message = dfb > 0 ? fmt::format("within-run spread (sd {:.3g}) is consistent with the run-to-run spread (run "
+                                      "means {:.3g}; F = {:.3g}, p = {:.3g}): observations treated as independent",
+                                      p.within_sd, p.between_sd, p.f, p.p_value)
+                        : "no condition has two runs: the within-run spread cannot be checked";
+  return p;
+}
+
+TraceData run_means(const TraceData& d, const std::vector<int>& g) {
+  const int runs = *std::max_element(g.begin(), g.end()) + 1;
+  std::vector<int> first(static_cast<std::size_t>(runs), -1);
+  std::vector<double> cnt(static_cast<std::size_t>(runs), 0.0);
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(runs), order = Eigen::VectorXd::Zero(runs);
+  std::map<std::string, Eigen::VectorXd> cov;
+  for (const auto& [k, v] : d.covariates) cov[k] = Eigen::VectorXd::Zero(runs);
+  for (int i = 0; i < d.n(); ++i) {
+    const int r = g[static_cast<std::size_t>(i)];
+    if (first[static_cast<std::size_t>(r)] < 0) first[static_cast<std::size_t>(r)] = i;
+    cnt[static_cast<std::size_t>(r)] += 1;
+    y(r) += d.y(i);
+    if (d.run_order) order(r) += (*d.run_order)(i);
+    for (const auto& [k, v] : d.covariates) cov[k](r) += v(i);
+  }
+  Eigen::MatrixXd x(runs, d.x.cols());
+  for (int r = 0; r < runs; ++r) x.row(r) = d.x.row(first[static_cast<std::size_t>(r)]);
+  const Eigen::VectorXd c = Eigen::Map<Eigen::VectorXd>(cnt.data(), runs);
+  TraceData m = make_trace_data(x, y.cwiseQuotient(c), d.factors, d.response + " (run means)");
+  m.source = d.source;
+  if (d.run_order) m.run_order = order.cwiseQuotient(c);
+  for (auto& [k, v] : cov) m.covariates[k] = v.cwiseQuotient(c);
+  for (int r = 0; r < runs; ++r) {
+    const auto f = static_cast<std::size_t>(first[static_cast<std::size_t>(r)]);
+    m.source_row[static_cast<std::size_t>(r)] = d.source_row[f];
+    if (!d.run_id.empty()) m.run_id.push_back(d.run_id[f]);
+  }
+  return m;
+}
+
+}  // namespace granum::trace::detail
