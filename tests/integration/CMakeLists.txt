@@ -36,3 +36,10 @@ add_test(NAME "integration: run killed with kill -9 restarts from its checkpoint
                  ${CMAKE_SOURCE_DIR}/tests/data/scenarios/checkpoint_drum.toml)
 set_tests_properties("integration: run killed with kill -9 restarts from its checkpoint bit for bit"
                      PROPERTIES LABELS "integration;checkpoint" TIMEOUT 600)
+
+# A failing campaign point is recorded with its error; the fit is refused until --drop-failed.
+add_test(NAME "integration: a failed campaign point is recorded and the fit refused until --drop-failed"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_failed_point.sh $<TARGET_FILE:granum_cli>
+                 ${CMAKE_SOURCE_DIR}/tests/data/studies/tiny_study_failing.toml)
+set_tests_properties("integration: a failed campaign point is recorded and the fit refused until --drop-failed"
+                     PROPERTIES LABELS "integration;campaign" TIMEOUT 600)
