@@ -6,6 +6,7 @@ packages=(
   libeigen3-dev libboost-dev libboost-filesystem-dev libboost-math-dev
   libspdlog-dev libfmt-dev catch2 libtomlplusplus-dev nlohmann-json3-dev
   python3
+  clang-14 libclang-rt-14-dev   # libFuzzer for the fuzz targets (scripts/fuzz.sh)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -4,48 +4,53 @@
 # framework, plugins and tests alike). Called by scripts/test.sh; exits non-zero on a build error, a failing test or
 # any sanitizer report (UBSan is built with -fno-sanitize-recover, ASan aborts by default).
 #
-# The subset is chosen to finish in about 10 minutes on 2 cores: the framework modules that parse input (core, io,
-# geometry, study, scenario when its unit tests exist) and the integration tests that load the real plugins through
-# Boost.DLL (registry, loader lifetime, malformed scenarios, the schema corpus). Left out: the simulations that take
-# minutes even without ASan (wheat drum, 9000-seed insertion, mass_check run) and the out-of-tree install test.
+# By default the WHOLE suite is built and run (framework, plugins, every unit and integration test, the kill -9
+# checkpoint and campaign tests), except the out-of-tree install test (label "install": it re-installs the tree
+# and rebuilds a plugin, which proves packaging, not memory safety). About 10 minutes on 2 cores.
 #
-#   scripts/sanitize.sh                        build + run the subset
+#   scripts/sanitize.sh                        build + run the suite
 #   GRANUM_ASAN_JOBS=2 scripts/sanitize.sh     build jobs (default: nproc)
-#   GRANUM_ASAN_TARGETS="test_io test_geometry" scripts/sanitize.sh   another target list
+#   GRANUM_ASAN_TARGETS="test_io test_geometry" scripts/sanitize.sh   only these test targets (and their tests)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${GRANUM_ASAN_BUILD_DIR:-build-asan}
 jobs=${GRANUM_ASAN_JOBS:-$(nproc 2>/dev/null || echo 2)}
-wanted=${GRANUM_ASAN_TARGETS:-"test_core test_io test_geometry test_study test_scenario test_integration"}
+wanted=${GRANUM_ASAN_TARGETS:-}
 
 # -O1 -g: readable stack traces, tests still fast enough; ASan itself costs ~2x.
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
       -DGRANUM_SANITIZE=ON -DGRANUM_BUILD_BENCHMARKS=OFF -DGRANUM_BUILD_TESTS=ON >/dev/null
 
-# Only the targets of the subset that exist in this tree (a module without unit tests has no test_<module>).
-# test_integration depends on granum_cli, every plugin and the test plugins, so those are built too.
-available=$(cmake --build "$build" --target help | sed -n 's/^\.\.\. \([A-Za-z0-9_]*\).*/\1/p')
-targets=()
-regex=()
-for t in $wanted; do
-  if grep -qx "$t" <<<"$available"; then
-    targets+=("$t")
-    regex+=("${t#test_}")
-  else
-    echo "sanitize.sh: no target $t in this tree, skipped"
-  fi
-done
-[ ${#targets[@]} -gt 0 ] || { echo "sanitize.sh: nothing to build"; exit 1; }
-cmake --build "$build" -j"$jobs" --target "${targets[@]}"
+filter=""
+if [ -n "$wanted" ]; then
+  # Only the targets that exist in this tree (a module without unit tests has no test_<module>).
+  available=$(cmake --build "$build" --target help | sed -n 's/^\.\.\. \([A-Za-z0-9_]*\).*/\1/p')
+  targets=()
+  regex=()
+  for t in $wanted; do
+    if grep -qx "$t" <<<"$available"; then
+      targets+=("$t")
+      regex+=("${t#test_}")
+    else
+      echo "sanitize.sh: no target $t in this tree, skipped"
+    fi
+  done
+  [ ${#targets[@]} -gt 0 ] || { echo "sanitize.sh: nothing to build"; exit 1; }
+  cmake --build "$build" -j"$jobs" --target "${targets[@]}"
+  # catch_discover_tests names the tests "<module>:<test case>".
+  filter="^($(IFS='|'; echo "${regex[*]}")):"
+else
+  cmake --build "$build" -j"$jobs"
+fi
 
 # detect_leaks stays ON. The plugin libraries are dlopen'ed once and cached for the life of the process by design
 # (docs/architecture.md, "Lifetime"); LeakSanitizer counts them as reachable, not as leaks.
 # Child processes (the granum CLI spawned by the integration tests) inherit these options.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-# The simulations and the install test are excluded by name (see above).
-slow='small wheat drum|9000-seed insertion|mass_check fails the run|out-of-tree plugin'
-# catch_discover_tests names the tests "<module>:<test case>" (TEST_PREFIX "io: " loses its trailing blank).
-filter="^($(IFS='|'; echo "${regex[*]}")):"
-echo "sanitize.sh: ctest -R '$filter' -E '$slow'"
-ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 900 -R "$filter" -E "$slow"
+echo "sanitize.sh: ctest${filter:+ -R '$filter'} -LE install"
+if [ -n "$filter" ]; then
+  ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 1800 -R "$filter" -LE install
+else
+  ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 1800 -LE install
+fi

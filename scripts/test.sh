@@ -1,10 +1,30 @@
 #!/usr/bin/env bash
-# The one command that installs the dependencies, builds Granum and runs every test (README; .ci/run calls it).
-#   GRANUM_TEST_SANITIZE=0 scripts/test.sh   skips the AddressSanitizer/UBSan pass
+# The one command that installs the dependencies, builds Granum and runs every test (README; .ci/run calls it):
+#   1. Release build with -Wall -Wextra -Wpedantic -Werror, the whole test suite;
+#   2. the whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer (scripts/sanitize.sh, build-asan);
+#   3. the libFuzzer targets for the scenario loader and the STL/CSV readers, 30 s each (scripts/fuzz.sh).
+#   GRANUM_TEST_SANITIZE=0 scripts/test.sh   skips step 2;  GRANUM_TEST_FUZZ=0 skips step 3
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc 2>/dev/null || echo 2)
 scripts/install_deps.sh
+start=$(date +%s)
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DGRANUM_WERROR=ON
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs" --timeout 900
+echo "test.sh: release build + suite: $(( $(date +%s) - start )) s"
+if [ "${GRANUM_TEST_SANITIZE:-1}" != 0 ]; then
+  t=$(date +%s)
+  scripts/sanitize.sh
+  echo "test.sh: sanitizer pass: $(( $(date +%s) - t )) s"
+fi
+if [ "${GRANUM_TEST_FUZZ:-1}" != 0 ]; then
+  if command -v clang++-14 > /dev/null; then
+    t=$(date +%s)
+    GRANUM_FUZZ_SECONDS=${GRANUM_FUZZ_SECONDS:-30} scripts/fuzz.sh
+    echo "test.sh: fuzzing: $(( $(date +%s) - t )) s"
+  else
+    echo "test.sh: clang++-14 not installed: fuzzing skipped"
+  fi
+fi
+echo "test.sh: all passed in $(( $(date +%s) - start )) s"

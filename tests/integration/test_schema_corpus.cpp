@@ -300,7 +300,7 @@ std::vector<Bad> bad_values(const ParamSpec& s, const std::string& path, const P
                        "typo of a choice"});
       } else if (s.name.find("material") != std::string::npos) {
         out.push_back({"\"no_such_material\"", path, "no_such_material", "unknown material"});
-      } else if (s.name == "wall" || s.name == "shape") {
+      } else if (!s.refers_to.empty()) {  // names a table of another section (ParamSpec::names_a)
         out.push_back({"\"no_such_" + s.name + "\"", path, "no_such_" + s.name, "unknown " + s.name});
       }
       break;
@@ -413,16 +413,8 @@ struct KnownGap {
   const char* why;
 };
 const std::vector<KnownGap> kKnownGaps = {
-    {"observer aor", ".wall", "unknown wall", "accepted",
-     "an unknown `wall` passes `granum check`; `granum run` simulates, then fails with exit 3 and no location "
-     "(\"check failed: NAME: no wall called …\")"},
-    {"observer mass_check", ".wall", "unknown wall", "accepted", "as aor: checked only after the run, exit 3"},
-    {"observer regime", ".wall", "unknown wall", "accepted", "as aor: checked only after the run, exit 3"},
-    {"inserter ", ".shape", "unknown shape", "accepted",
-     "an unknown `shape` passes `granum check`; `granum run` creates the run folder and fails with exit 3, no location"},
-    {"inserter ", ".wall", "unknown wall", "accepted",
-     "an unknown `wall` passes `granum check`; `granum run` creates the run folder, then exits 2 pointing at the "
-     "table header with key path `inserters.NAME` (not `.wall`) and a misleading \"no drum wall to fill\""},
+    // none left: the `wall` of aor/mass_check/regime/random/rain and the `shape` of the inserters are declared with
+    // ParamSpec::names_a(...) and checked by `granum check` (session 2)
 };
 
 bool ends_with(const std::string& s, const std::string& suffix) {

@@ -37,6 +37,8 @@ struct GRANUM_API ParamSpec {
   std::vector<std::string> choices;  // allowed strings, for ParamType::string
   std::vector<ParamSpec> fields;     // schema of a nested table (ParamType::table / table_list)
   bool open_fields = false;          // nested table accepts any keys (validated elsewhere)
+  std::string refers_to;             // a string naming a table of this scenario section ("walls", "shapes"):
+                                     // `granum check` refuses a name that is not there
 
   bool required() const { return std::holds_alternative<std::monostate>(default_value) && !optional_; }
   std::string default_str() const;
@@ -69,6 +71,7 @@ struct GRANUM_API ParamSpec {
   ParamSpec& below(Real hi) { max = hi; max_exclusive = true; return *this; }
   ParamSpec& one_of(std::vector<std::string> c) { choices = std::move(c); return *this; }
   ParamSpec& any_fields() { open_fields = true; return *this; }
+  ParamSpec& names_a(std::string section) { refers_to = std::move(section); return *this; }
 };
 
 using ParamSchema = std::vector<ParamSpec>;

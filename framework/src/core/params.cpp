@@ -87,6 +87,7 @@ std::string ParamSpec::default_str() const {
 }
 
 std::string ParamSpec::range_str() const {
+  if (!refers_to.empty()) return "a [" + refers_to + ".NAME] of the scenario";
   if (!choices.empty()) {
     std::string s = "one of ";
     for (std::size_t i = 0; i < choices.size(); ++i) s += (i ? ", " : "") + ("\"" + choices[i] + "\"");

@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <map>
 #include <set>
 #include <sstream>
 #include <tuple>
@@ -201,6 +202,31 @@ const RegistryEntry* resolve_type(Ctx& c, Kind kind, const std::string& name, co
   }() + (libs.empty() ? "" : "; loaded: " + libs));
   c.diags.error(where, path, fmt::format("unknown {} type \"{}\"", to_string(kind), shown), notes);
   return nullptr;
+}
+
+// Parameters declared with ParamSpec::names_a("walls") etc. must name a table of that section.
+void check_references(const Scenario& sc, Diagnostics& diags) {
+  const std::map<std::string, const std::vector<Instance>*> sections = {
+      {"shapes", &sc.shapes}, {"walls", &sc.walls}, {"inserters", &sc.inserters}, {"observers", &sc.observers}};
+  for (const auto* list : {&sc.shapes, &sc.walls, &sc.inserters, &sc.observers})
+    for (const auto& in : *list) {
+      if (!in.valid || !in.entry) continue;
+      for (const auto& spec : in.entry->params) {
+        if (spec.refers_to.empty() || spec.type != ParamType::string || !in.params.has(spec.name)) continue;
+        const auto it = sections.find(spec.refers_to);
+        if (it == sections.end()) continue;
+        std::vector<std::string> names;
+        for (const auto& other : *it->second) names.push_back(other.name);
+        const std::string& value = in.params.string(spec.name);
+        if (std::find(names.begin(), names.end(), value) != names.end()) continue;
+        std::vector<std::string> notes;
+        if (auto m = closest_match(value, names); !m.empty()) notes.push_back("did you mean \"" + m + "\"?");
+        notes.push_back(names.empty() ? "the scenario has no [" + spec.refers_to + ".NAME] table"
+                                      : "known: " + known_list(names));
+        diags.error(in.params.where(spec.name), in.params.key_path(spec.name),
+                    fmt::format("no [{}.{}] in this scenario", spec.refers_to, value), notes);
+      }
+    }
 }
 
 void resolve_section(Ctx& c, const char* section, Kind kind, std::vector<Instance>& out) {
@@ -474,6 +500,7 @@ Scenario load_scenario(const fs::path& file, const std::vector<Override>& overri
   resolve_section(c, "walls", Kind::wall, sc.walls);
   resolve_section(c, "inserters", Kind::inserter, sc.inserters);
   resolve_section(c, "observers", Kind::observer, sc.observers);
+  check_references(sc, diags);
   diags.throw_if_any();
   return sc;
 }

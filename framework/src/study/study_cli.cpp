@@ -21,6 +21,7 @@
 #include "granum/study/iso_line.hpp"
 #include "granum/study/oneway_anova.hpp"
 #include "granum/study/plots.hpp"
+#include "granum/study/posterior_cli.hpp"
 #include "granum/study/report.hpp"
 #include "granum/study/response_surface.hpp"
 
@@ -554,20 +555,22 @@ int cmd_optimize(const Args& a) {
 
 int run_study_cli(const std::vector<std::string>& args) {
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
-    (args.empty() ? std::cerr : std::cout) << study_usage();
+    (args.empty() ? std::cerr : std::cout) << study_usage() << posterior_usage();
     return args.empty() ? 2 : 0;
   }
   try {
     if (args[0] == "fit")
       return cmd_fit(parse_args(args, {"factors", "response", "model", "coded-low", "coded-high", "replicates", "json",
                                        "csv", "plot-dir", "name", "average-by"}, {"average"}));
+    if (args[0] == "posterior") return run_posterior_cli(args);
+    if (args[0] == "joint") return run_joint_cli(args);
     if (args[0] == "anova") return cmd_anova(parse_args(args, {"group", "response", "by", "alpha", "json"}, {}));
     if (args[0] == "optimize")
       return cmd_optimize(parse_args(args, {"target", "goal", "lower", "upper", "range", "point", "spacing", "json",
                                             "plot-dir"}, {}));
     throw UsageError(fmt::format("unknown study command '{}'", args[0]));
   } catch (const UsageError& e) {
-    std::cerr << "granum study: error: " << e.what() << "\n" << study_usage();
+    std::cerr << "granum study: error: " << e.what() << "\n" << study_usage() << posterior_usage();
     return 2;
   } catch (const io::CsvError& e) {
     std::cerr << e.what() << "\n";

@@ -134,7 +134,7 @@ void register_all(Registrar& r) {
           ParamSpec::real("start_time", "s", "Simulated time at which pouring starts").non_negative().def(ParamValue(Real(0.0))),
           ParamSpec::vec3("region_min", "m", "Lower corner of the pouring box (default: drum's bounding box, upper part)").opt(),
           ParamSpec::vec3("region_max", "m", "Upper corner of the pouring box").opt(),
-          ParamSpec::string("wall", "Drum wall poured into (default: the first wall with a drum frame)").opt(),
+          ParamSpec::string("wall", "Drum wall poured into (default: the first wall with a drum frame)").opt().names_a("walls"),
           ParamSpec::real("drum_height_fraction", "",
                           "Default region: only points higher than this fraction of the radius above the drum centre")
               .range(-1.0, 0.95).def(ParamValue(Real(0.2))),

@@ -114,7 +114,7 @@ inline std::uint64_t mix_seed(std::uint64_t seed, const std::string& name) {
 }
 
 inline ParamSpec spec_shape() {
-  return ParamSpec::string("shape", "Name of the [shapes.NAME] entry to insert (may be omitted when there is one)").opt();
+  return ParamSpec::string("shape", "Name of the [shapes.NAME] entry to insert (may be omitted when there is one)").opt().names_a("shapes");
 }
 
 }  // namespace ins

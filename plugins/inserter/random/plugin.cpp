@@ -150,7 +150,7 @@ void register_all(Registrar& r) {
               .range(0.05, 0.9).def(ParamValue(Real(0.6))),
           ParamSpec::vec3("region_min", "m", "Lower corner of the insertion box (default: the drum's bounding box)").opt(),
           ParamSpec::vec3("region_max", "m", "Upper corner of the insertion box").opt(),
-          ParamSpec::string("wall", "Drum wall whose volume is filled (default: the first wall with a drum frame)").opt(),
+          ParamSpec::string("wall", "Drum wall whose volume is filled (default: the first wall with a drum frame)").opt().names_a("walls"),
           ParamSpec::real("initial_speed", "m/s",
                           "Bodies start moving along gravity at this speed (the settle test samples the kinetic "
                           "energy from the first millisecond, when bodies released at rest would look settled)")

@@ -244,7 +244,7 @@ void register_all(Registrar& r) {
       "Angle of repose as the paper measures it: slab next to the drum's base (material side), free-surface "
       "profile, ends trimmed, least-squares line; `samples` pictures after `start`; aor.csv + one SVG per sample",
       {
-          ParamSpec::string("wall", "Drum wall (default: the first wall with a drum frame)").opt(),
+          ParamSpec::string("wall", "Drum wall (default: the first wall with a drum frame)").opt().names_a("walls"),
           ParamSpec::string("side", "End wall the slab lies against: base = the material plate, cover = the acrylic cover")
               .def("base").one_of({"base", "cover"}),
           ParamSpec::real("thickness", "m", "Slab thickness along the axis (0 = two widths of the widest particle = 4 r_max)")

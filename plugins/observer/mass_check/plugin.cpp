@@ -129,7 +129,7 @@ void register_all(Registrar& r) {
       "Mass and bulk density of the particles inside a cylindrical vessel at the end of the run (default: the "
       "paper's vessel, inner radius 47.5 mm, height 45 mm), against a measured mass; tolerance exceeded = exit 3",
       {
-          ParamSpec::string("wall", "Take base centre and axis (and radius, unless given) from this wall's frame").opt(),
+          ParamSpec::string("wall", "Take base centre and axis (and radius, unless given) from this wall's frame").opt().names_a("walls"),
           ParamSpec::vec3("base_centre", "m", "Centre of the vessel's inner bottom").def(Vec3(0, 0, 0)),
           ParamSpec::vec3("axis", "", "Vessel axis, bottom to top").def(Vec3(0, 0, 1)),
           ParamSpec::real("inner_radius", "m", "Inner radius (default 0.0475, the paper's vessel; or the wall's)").positive().opt(),

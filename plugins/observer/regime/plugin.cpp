@@ -146,7 +146,7 @@ void register_all(Registrar& r) {
                  "Drum regime: Froude number, Mellmann's windows and the free-surface shape (warns when not rolling); "
                  "reports the settled fill level and solid fraction; regime.csv",
                  {
-                     ParamSpec::string("wall", "Drum wall (default: the first wall with a drum frame)").opt(),
+                     ParamSpec::string("wall", "Drum wall (default: the first wall with a drum frame)").opt().names_a("walls"),
                      ParamSpec::real("interval", "s", "Time between surface-shape checks").positive().def(ParamValue(Real(1.0))),
                      ParamSpec::real("start", "s", "First check this long after the run starts").non_negative().def(ParamValue(Real(1.0))),
                      ParamSpec::real("max_bow_ratio", "", "Bow (sagitta) / profile length above which the surface is curved").positive().def(ParamValue(Real(d.max_bow_ratio))),

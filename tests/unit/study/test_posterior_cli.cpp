@@ -1,0 +1,109 @@
+// `granum study posterior` and `granum study joint` called in-process: JSON contract, verdicts, bad input -> 2.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <iostream>
+#include <sstream>
+#include <unistd.h>
+
+#include "granum/io/json_file.hpp"
+#include "granum/study/study_cli.hpp"
+
+using granum::study::run_study_cli;
+namespace fs = std::filesystem;
+
+namespace {
+const std::string kPaper = std::string(GRANUM_SHARED_DIR) + "/data/paper/";
+const std::string kExample = std::string(GRANUM_SOURCE_DIR) + "/examples/paper/";
+fs::path temp_dir() {
+  const fs::path d = fs::temp_directory_path() / ("granum_posterior_cli_test_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+struct Capture {
+  std::ostringstream out, err;
+  std::streambuf* old_out = std::cout.rdbuf(out.rdbuf());
+  std::streambuf* old_err = std::cerr.rdbuf(err.rdbuf());
+  ~Capture() {
+    std::cout.rdbuf(old_out);
+    std::cerr.rdbuf(old_err);
+  }
+};
+}  // namespace
+
+TEST_CASE("study posterior: the paper's 90° calibration through the CLI", "[cli][posterior][paper]") {
+  Capture cap;
+  const fs::path d = temp_dir();
+  const std::string out = (d / "post.json").string();
+  REQUIRE(run_study_cli({"posterior", kExample + "out/table9_fit.json", "--data", kPaper + "table1_measured_aor.csv",
+                         "--response", "aor_deg", "--where", "tilt_angle_deg=90", "--range", "A=0:0.6,B=0:0.6",
+                         "--iterations", "40000", "--seed", "3", "--json", out, "--svg", (d / "post.svg").string(),
+                         "--samples", (d / "s.csv").string(), "--thin", "10"}) == 0);
+  const auto j = granum::io::read_json(out);
+  CHECK(j["data"]["n"] == 20);
+  CHECK(j["data"]["mean"].get<double>() == Approx(36.178).margin(5e-4));
+  const auto& ps = j["posterior"]["parameters"];
+  REQUIRE(ps.size() == 2);
+  CHECK(ps[0]["name"] == "A");
+  CHECK(ps[1]["sd_ratio"].get<double>() > 0.85);
+  CHECK(j["identifiability"]["parameters"][0]["verdict"] == "identified");
+  CHECK(j["identifiability"]["parameters"][1]["verdict"] == "flat: not identified");
+  CHECK(j["solution_set"]["ranges"]["A"][0].get<double>() == Approx(0.150).margin(0.005));
+  CHECK(j["posterior"]["hdr"]["exact"] == true);
+  CHECK(j["posterior"]["hdr"]["inside"].size() == 121);
+  CHECK(fs::file_size(d / "post.svg") > 1000);
+  CHECK(cap.out.str().find("flat: not identified") != std::string::npos);
+  // 4 chains x 20000 kept draws / 10.
+  std::ifstream s(d / "s.csv");
+  std::string line;
+  int lines = 0;
+  while (std::getline(s, line)) ++lines;
+  CHECK(lines == 1 + 4 * 2000);
+}
+
+TEST_CASE("study joint: eight drums, shared A and B, per-material D and E", "[cli][posterior][joint][paper]") {
+  Capture cap;
+  const fs::path d = temp_dir();
+  const std::string out = (d / "joint.json").string();
+  REQUIRE(run_study_cli({"joint", kExample + "uncertainty/joint_drums.toml", "--iterations", "60000", "--seed", "2",
+                         "--json", out}) == 0);
+  const auto j = granum::io::read_json(out);
+  REQUIRE(j["posterior"]["parameters"].size() == 10);
+  REQUIRE(j["predictions"].size() == 8);
+  // The four 90° drums share one prediction (one surface of A, B): equal within Monte Carlo noise.
+  std::map<std::string, nlohmann::json> pred;
+  for (const auto& p : j["predictions"]) pred[p["condition"].get<std::string>()] = p;
+  const double soil90 = pred["Soil_90"]["predicted_mean"].get<double>();
+  for (const char* m : {"Steel_90", "PLA_90", "Acrylic_90"}) CHECK(pred[m]["predicted_mean"].get<double>() == Approx(soil90).margin(0.15));
+  // Soil at 45° (61.3° measured) is beyond the surface's maximum (56.0°): predicted below the measurement, the
+  // worst-fitting 45° drum, and D_Soil pushed to the top of its box. (Its predictive p is ~0.08, not < 0.05: the
+  // soil replicates scatter by 3.8° and the surface is uncertain at the corner, so the misfit is not significant.)
+  CHECK(pred["Soil_45"]["predicted_mean"].get<double>() < pred["Soil_45"]["measured_mean"].get<double>() - 2);
+  for (const char* m : {"Steel_45", "PLA_45", "Acrylic_45"})
+    CHECK(pred[m]["predictive_p"].get<double>() > pred["Soil_45"]["predictive_p"].get<double>());
+  double d_soil = 0;
+  for (const auto& p : j["posterior"]["parameters"])
+    if (p["name"] == "D_Soil") d_soil = p["median"].get<double>();
+  CHECK(d_soil > 0.5);
+  // The sequential procedure is reported next to the joint intervals, with the published points.
+  REQUIRE(j.contains("sequential"));
+  CHECK(j["sequential"]["parameters"][0]["name"] == "A");
+  CHECK(j["sequential"]["parameters"][0]["sequential"].get<double>() == Approx(0.15));
+}
+
+TEST_CASE("study posterior / joint: bad input returns 2", "[cli][posterior]") {
+  Capture cap;
+  const std::string fit = kExample + "out/table9_fit.json", data = kPaper + "table1_measured_aor.csv";
+  CHECK(run_study_cli({"posterior", fit, "--data", data}) == 2);                                    // no --response
+  CHECK(run_study_cli({"posterior", fit, "--data", data, "--response", "nope"}) == 2);              // no such column
+  CHECK(run_study_cli({"posterior", fit, "--data", data, "--response", "aor_deg", "--where", "tilt_angle_deg=30"}) == 2);
+  CHECK(run_study_cli({"posterior", fit, "--data", data, "--response", "aor_deg", "--range", "Q=0:1"}) == 2);
+  CHECK(run_study_cli({"posterior", fit, "--data", data, "--response", "aor_deg", "--prior", "A=normal:0.3"}) == 2);
+  CHECK(run_study_cli({"posterior", fit, "--data", data, "--response", "aor_deg", "--candidate", "x"}) == 2);
+  CHECK(run_study_cli({"posterior", fit, "--data", data, "--response", "aor_deg", "--bogus", "1"}) == 2);
+  CHECK(run_study_cli({"posterior", "/nonexistent.json", "--data", data, "--response", "aor_deg"}) == 2);
+  CHECK(run_study_cli({"joint", "/nonexistent.toml"}) == 2);
+  CHECK(cap.err.str().find("at least 2 replicates") != std::string::npos);
+}
