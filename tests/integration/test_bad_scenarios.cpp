@@ -115,3 +115,22 @@ TEST_CASE("the valid small drum passes `granum check`", "[scenario]") {
   INFO(o.err);
   CHECK(o.code == 0);
 }
+
+TEST_CASE("a derived wall of another type replaces the base's table; of the same type it merges", "[scenario]") {
+  // examples/wheat_drum/stl_drum/demo_stl.toml turns demo.toml's analytic [walls.drum] into type = "stl": without
+  // the replacement rule the drum's inner_diameter, rpm, ... would be unknown keys of wall/stl.
+  const fs::path ex = fs::path(GRANUM_TEST_DATA_DIR) / ".." / ".." / "examples" / "wheat_drum" / "stl_drum";
+  const Outcome stl = run_cli("check " + (ex / "demo_stl.toml").string());
+  INFO(stl.err);
+  CHECK(stl.code == 0);
+  // same type: merged key by key, so a typo in the derived table is still reported at its line
+  const fs::path f = fs::temp_directory_path() / ("granum_merge_" + std::to_string(::getpid()) + ".toml");
+  {
+    std::ofstream out(f);
+    out << "extends = \"" << (ex / "demo_analytic_steel.toml").string() << "\"\n[walls.drum]\nrmp = 5.0\n";
+  }
+  const Outcome typo = run_cli("check " + f.string());
+  fs::remove(f);
+  CHECK(typo.code == 2);
+  CHECK_THAT(typo.err, Catch::Contains(":3:1: error: walls.drum.rmp: unknown key") && Catch::Contains("did you mean 'rpm'"));
+}

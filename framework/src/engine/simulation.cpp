@@ -276,9 +276,7 @@ void Simulation::Impl::rebuild() {
   wc.swap(nwc);
   wall_begin.swap(nwb);
   hist.swap(nh);
-  oF.resize(NS);
-  oTi.resize(NS);
-  oTj.resize(NS);
+  oidx.assign(NS, -1);
   touch.assign(NS, 2);
   wg.resize(wc.size());
   build_csr();
@@ -313,7 +311,11 @@ void Simulation::Impl::build_csr() {
 
 // ------------------------------------------------------------------------------------------------ forces
 
-void Simulation::Impl::process_chunk(std::size_t begin, std::size_t end, Scratch& sc, const StepContext& ctx) {
+void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const StepContext& ctx, Real& energy) {
+  energy = 0;
+  const std::size_t begin = chunk_id << chunk_shift, end = std::min(nslots(), (chunk_id + 1) << chunk_shift);
+  std::vector<ContactForce>& co = chunk_out[chunk_id];
+  co.clear();
   const auto& sp = st.spheres;
   const auto& b = st.bodies;
   const std::size_t np = P();
@@ -414,6 +416,7 @@ void Simulation::Impl::process_chunk(std::size_t begin, std::size_t end, Scratch
     o.torque_j.setZero();
     o.fn = 0;
     o.fn_elastic = 0;
+    o.energy = 0;
   }
   ContactBatch batch;
   batch.in = std::span<const ContactIn>(sc.in.data(), n);
@@ -422,14 +425,17 @@ void Simulation::Impl::process_chunk(std::size_t begin, std::size_t end, Scratch
   batch.history_stride = H;
   batch.history_offset = 0;
   s.contact->compute(batch, ctx);
+  Real e = 0;
+  co.resize(n);  // grows to the largest chunk once; no allocation in the steady state
   for (std::size_t q = 0; q < n; ++q) {
     const std::size_t k = static_cast<std::size_t>(sc.slot[q]);
-    oF[k] = sc.out[q].force;
-    oTi[k] = sc.out[q].torque_i;
-    oTj[k] = sc.out[q].torque_j;
+    e += sc.out[q].energy;
+    co[q] = ContactForce{sc.out[q].force, sc.out[q].torque_i, sc.out[q].torque_j};
+    oidx[k] = static_cast<std::int32_t>(q);
     touch[k] = 1;
     if (h) std::copy_n(sc.hist.begin() + static_cast<std::ptrdiff_t>(q * h), h, hist.begin() + static_cast<std::ptrdiff_t>(k * h));
   }
+  energy = e;
 }
 
 void Simulation::Impl::compute_forces(Real t_force) {
@@ -465,8 +471,14 @@ void Simulation::Impl::compute_forces(Real t_force) {
   const std::size_t ns = nslots();
   const std::size_t cs = static_cast<std::size_t>(chunk);
   const std::size_t nchunks = (ns + cs - 1) / cs;
+  chunk_energy.resize(nchunks);
+  if (chunk_out.size() < nchunks) chunk_out.resize(nchunks);
 #pragma omp parallel for schedule(dynamic) num_threads(nchunks > 1 ? threads : 1)
-  for (std::size_t c = 0; c < nchunks; ++c) process_chunk(c * cs, std::min(ns, (c + 1) * cs), scratch[static_cast<std::size_t>(thread_id())], ctx);
+  for (std::size_t c = 0; c < nchunks; ++c)
+    process_chunk(c, scratch[static_cast<std::size_t>(thread_id())], ctx, chunk_energy[c]);
+  // in chunk order, so the sum does not depend on which thread took which chunk
+  elastic_energy = 0;
+  for (Real e : chunk_energy) elastic_energy += e;
   // fixed-order reduction, fused over bodies: each sphere sums its CSR list in order (F, torque), then its body sums
   // its spheres in order (F + m g, T + (x_s - x_com) x F_s). The same sums in the same order as two separate passes.
   const std::size_t np = P();
@@ -485,13 +497,14 @@ void Simulation::Impl::compute_forces(Real t_force) {
         const std::size_t k = static_cast<std::size_t>(e >> 1);
         if (touch[k] != 1) continue;
         ++cnt;
+        const ContactForce& o = out_of(k);
         if ((e & 1) == 0) {
-          F += oF[k];
-          T += oTi[k];
+          F += o.f;
+          T += o.ti;
           if (k < np) ++cpp; else ++cpw;
         } else {
-          F -= oF[k];
-          T += oTj[k];
+          F -= o.f;
+          T += o.tj;
         }
       }
       sF[i] = F;
@@ -528,7 +541,7 @@ void Simulation::Impl::fill_view() const {
   }
   view.kinetic_energy = et;
   view.rotational_energy = er;
-  view.elastic_energy = 0;
+  view.elastic_energy = elastic_energy;
   view.n_contacts = n_pp;
   view.n_wall_contacts = n_pw;
 }
@@ -561,7 +574,10 @@ Simulation::Simulation(SimulationSetup setup) : p_(std::make_unique<Impl>()) {
 #else
   m.threads = 1;
 #endif
-  m.chunk = std::max(64, s.contact_chunk);
+  // a power of two >= 64, so that a slot's chunk is a shift away (the reduction looks it up per contact)
+  m.chunk_shift = 6;
+  while ((1 << m.chunk_shift) < s.contact_chunk && m.chunk_shift < 24) ++m.chunk_shift;
+  m.chunk = 1 << m.chunk_shift;
   m.prepare_shapes();
   m.compute_time_step();
   Real rmin = std::numeric_limits<Real>::infinity();
@@ -847,7 +863,7 @@ Real Simulation::skin() const { return p_->skin; }
 
 Energies Simulation::energies() const {
   p_->fill_view();
-  return Energies{p_->view.kinetic_energy, p_->view.rotational_energy};
+  return Energies{p_->view.kinetic_energy, p_->view.rotational_energy, p_->view.elastic_energy};
 }
 
 long long Simulation::n_contacts() const { return p_->n_pp; }
@@ -883,9 +899,9 @@ std::vector<ContactRecord> Simulation::contacts() const {
       r.normal = m.wg[w].n;
       r.overlap = m.wg[w].overlap;
     }
-    r.force = m.oF[k];
-    r.torque_i = m.oTi[k];
-    r.torque_j = m.oTj[k];
+    r.force = m.out_of(k).f;
+    r.torque_i = m.out_of(k).ti;
+    r.torque_j = m.out_of(k).tj;
     r.history.assign(m.hist.begin() + static_cast<std::ptrdiff_t>(k * h), m.hist.begin() + static_cast<std::ptrdiff_t>((k + 1) * h));
     out.push_back(std::move(r));
   }

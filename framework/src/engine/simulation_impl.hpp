@@ -87,7 +87,18 @@ struct Simulation::Impl {
   std::vector<std::size_t> wall_begin;  // size walls + 1, offsets into wc
   std::vector<WallContactGeom> wg;
   std::vector<Real> hist;
-  std::vector<Vec3> oF, oTi, oTj;
+  // Contact outputs of the last force evaluation, stored for TOUCHING contacts only (a neighbour slot is touching
+  // in about one case in four: 72 B per slot would be the largest memory item): chunk c's touching contacts in slot
+  // order, and per slot its index there (valid when touch == 1).
+  struct ContactForce {
+    Vec3 f, ti, tj;
+  };
+  std::vector<std::vector<ContactForce>> chunk_out;
+  std::vector<std::int32_t> oidx;
+  int chunk_shift = 11;  // chunk = 1 << chunk_shift contacts
+  const ContactForce& out_of(std::size_t slot) const {
+    return chunk_out[slot >> chunk_shift][static_cast<std::size_t>(oidx[slot])];
+  }
   std::vector<std::uint8_t> touch;  // 1 touching; 0 not touching and history zero; 2 not evaluated since the rebuild
   std::vector<std::size_t> wall_cut;  // scratch of compute_forces (no allocation in the step loop)
   std::vector<Index> csr_start, csr_e;  // csr_e: slot * 2 + role (0: sphere is i, 1: sphere is j)
@@ -137,7 +148,9 @@ struct Simulation::Impl {
   void define_domain();                  // bounding box of the walls and the bed for the domain check
   void maybe_check(bool force) const;    // the health check when due (or forced), throws SimulationError
   void maybe_checkpoint(const Simulation& self) const;
-  void process_chunk(std::size_t begin, std::size_t end, Scratch& sc, const StepContext& ctx);
+  void process_chunk(std::size_t chunk_id, Scratch& sc, const StepContext& ctx, Real& energy);
+  std::vector<Real> chunk_energy;        // elastic energy per contact chunk of the last force evaluation
+  Real elastic_energy = 0;
   void fill_view() const;
   std::uint64_t hash_key(const Vec3& x) const {
     const auto q = [&](Real v) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / ins_cell)) + (1 << 20)) & 0x1FFFFF; };

@@ -89,6 +89,7 @@ void Simulation::save_state(ByteWriter& w) const {
   w.put(m.domain_hi);
   w.put(m.ke_last);
   w.put(m.ke_last_step);
+  w.put(m.elastic_energy);
   w.put<std::uint64_t>(m.s.shapes.size());
   w.put<std::int32_t>(m.H);
   const auto& b = m.st.bodies;
@@ -124,9 +125,18 @@ void Simulation::save_state(ByteWriter& w) const {
   w.put(m.wall_begin);
   w.put(m.hist);
   w.put(m.touch);
-  w.put(m.oF);
-  w.put(m.oTi);
-  w.put(m.oTj);
+  {  // outputs of the touching contacts, in slot order
+    std::vector<Vec3> f, ti, tj;
+    for (std::size_t k = 0; k < m.touch.size(); ++k)
+      if (m.touch[k] == 1) {
+        f.push_back(m.out_of(k).f);
+        ti.push_back(m.out_of(k).ti);
+        tj.push_back(m.out_of(k).tj);
+      }
+    w.put(f);
+    w.put(ti);
+    w.put(tj);
+  }
   w.put(m.wall_travel);
   w.section("rng");
   std::ostringstream rs;
@@ -163,6 +173,7 @@ void Simulation::load_state(ByteReader& r) {
   r.get(m.domain_hi);
   r.get(m.ke_last);
   r.get(m.ke_last_step);
+  r.get(m.elastic_energy);
   if (r.get<std::uint64_t>() != m.s.shapes.size())
     throw CheckpointError("checkpoint was written for a scenario with a different number of shape classes");
   if (r.get<std::int32_t>() != m.H)
@@ -221,9 +232,10 @@ void Simulation::load_state(ByteReader& r) {
   r.get(m.wall_begin);
   r.get(m.hist);
   r.get(m.touch);
-  r.get(m.oF);
-  r.get(m.oTi);
-  r.get(m.oTj);
+  std::vector<Vec3> out_f, out_ti, out_tj;
+  r.get(out_f);
+  r.get(out_ti);
+  r.get(out_tj);
   r.get(m.wall_travel);
   const std::size_t nsl = m.pi.size() + m.wc.size();
   require(m.pj.size() == m.pi.size(), "pair list");
@@ -237,9 +249,21 @@ void Simulation::load_state(ByteReader& r) {
     require(m.wall_begin.front() == 0 && m.wall_begin.back() == m.wc.size(), "wall groups");
     for (std::size_t w = 0; w + 1 < m.wall_begin.size(); ++w) require(m.wall_begin[w] <= m.wall_begin[w + 1], "wall groups");
   }
-  require(m.hist.size() == nsl * static_cast<std::size_t>(m.H) && m.touch.size() == nsl && m.oF.size() == nsl &&
-              m.oTi.size() == nsl && m.oTj.size() == nsl,
-          "contact slots");
+  require(m.hist.size() == nsl * static_cast<std::size_t>(m.H) && m.touch.size() == nsl, "contact slots");
+  {
+    const auto touching = static_cast<std::size_t>(std::count(m.touch.begin(), m.touch.end(), std::uint8_t{1}));
+    require(out_f.size() == touching && out_ti.size() == touching && out_tj.size() == touching, "contact outputs");
+    m.chunk_out.assign((nsl >> m.chunk_shift) + 1, {});
+    m.oidx.assign(nsl, -1);
+    std::size_t q = 0;
+    for (std::size_t k = 0; k < nsl; ++k) {
+      if (m.touch[k] != 1) continue;
+      auto& co = m.chunk_out[k >> m.chunk_shift];
+      m.oidx[k] = static_cast<std::int32_t>(co.size());
+      co.push_back({out_f[q], out_ti[q], out_tj[q]});
+      ++q;
+    }
+  }
   require(m.wall_travel.size() == m.wall_ptrs.size(), "walls");
   r.section("rng");
   std::string rs;

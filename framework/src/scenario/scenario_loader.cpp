@@ -23,13 +23,25 @@ SourceLocation loc_of(const toml::source_region& r) {
   return {r.path ? *r.path : std::string(), static_cast<int>(r.begin.line), static_cast<int>(r.begin.column)};
 }
 
+// A plugin instance ([walls.NAME], [shapes.NAME], [inserters.NAME], [observers.NAME]) that names another `type`
+// than the one it overrides replaces it whole: the other plugin's parameters mean nothing to the new one (e.g.
+// `[walls.drum] type = "stl"` over an analytic drum). [contact] keeps merging (presets share their slot keys).
+bool changes_type(const std::string& parent, const toml::node& base, const toml::node& over) {
+  if (parent != "walls" && parent != "shapes" && parent != "inserters" && parent != "observers") return false;
+  const auto* bt = base.as_table()->get("type");
+  const auto* ot = over.as_table()->get("type");
+  if (!bt || !ot) return false;
+  const auto b = bt->value_exact<std::string>(), o = ot->value_exact<std::string>();
+  return b && o && *b != *o;
+}
+
 // Moves the overlay's nodes into `base` (TOML++ deliberately does not copy source positions with a node, so a
 // copied value would lose its file:line:column; a moved one keeps it).
-void merge_into(toml::table& base, toml::table& over) {
+void merge_into(toml::table& base, toml::table& over, const std::string& parent = {}) {
   for (auto&& [k, v] : over) {
     auto* existing = base.get(k.str());
-    if (existing && existing->is_table() && v.is_table()) {
-      merge_into(*existing->as_table(), *v.as_table());
+    if (existing && existing->is_table() && v.is_table() && !changes_type(parent, *existing, v)) {
+      merge_into(*existing->as_table(), *v.as_table(), std::string(k.str()));
     } else {
       v.visit([&, key = k](auto&& x) { base.insert_or_assign(key, std::move(x)); });
     }

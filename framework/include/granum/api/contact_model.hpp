@@ -42,6 +42,8 @@ struct ContactOut {
   Vec3 torque_j;   // about j's sphere centre, N m (ignored for walls)
   Real fn;         // signed normal force magnitude incl. damping (> 0 repulsive), N; written by the normal slot
   Real fn_elastic; // elastic part of the normal force, N
+  Real energy;     // elastic energy stored in the contact's springs (normal, tangential, rolling), J; each law adds
+                   // its own (0 is allowed for a law without a potential), summed into SimView::elastic_energy
 };
 
 struct StepContext {

@@ -93,7 +93,9 @@ struct SimulationSetup {
 struct Energies {
   Real translational = 0;  // sum 1/2 m v^2
   Real rotational = 0;     // sum 1/2 L . omega
-  Real total() const { return translational + rotational; }
+  Real elastic = 0;        // stored in the contact springs at the last force evaluation (ContactOut::energy)
+  Real total() const { return translational + rotational; }  // kinetic
+  Real mechanical() const { return total() + elastic; }       // kinetic + elastic (no gravity potential)
 };
 
 // One touching contact at the last force evaluation (for tests, output and debugging).

@@ -55,6 +55,7 @@ struct LinearSpringDashpot {
     o.force += fn * c.n;
     o.fn = fn;
     o.fn_elastic = f_el;
+    o.energy += 0.5 * f_el * c.overlap;
   }
 };
 
@@ -107,6 +108,7 @@ struct LinearCoulomb {
     h[0] = s.x();
     h[1] = s.y();
     h[2] = s.z();
+    if (kt > 0) o.energy += 0.5 * kt * s.squaredNorm();
     o.force += ft;
     const Vec3 nxf = n.cross(ft);
     o.torque_i -= (c.r_i - 0.5 * c.overlap) * nxf;

@@ -45,6 +45,7 @@ struct HertzNormal {
     o.force += fn * c.n;
     o.fn = fn;
     o.fn_elastic = f_el;
+    o.energy += 0.4 * f_el * c.overlap;  // integral of (4/3) E* sqrt(R) d^(3/2) = (2/5) F_el d
   }
 };
 

@@ -126,6 +126,7 @@ struct RollingEpsd {
     h[0] = mk.x();
     h[1] = mk.y();
     h[2] = mk.z();
+    if (kr > 0) o.energy += 0.5 * mk.squaredNorm() / kr;
     o.torque_i -= mtot;
     o.torque_j += mtot;
   }

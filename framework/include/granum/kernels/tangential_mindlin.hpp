@@ -48,11 +48,11 @@ struct MindlinNoSlip {
     s -= s.dot(n) * n;
     const Real fmax = p.mu * std::abs(o.fn);
     Vec3 ft;
+    const Real st = 8.0 * p.g_star * std::sqrt(c.r_eff * c.overlap);
     if (fmax <= 0) {
       ft.setZero();
       s.setZero();
     } else {
-      const Real st = 8.0 * p.g_star * std::sqrt(c.r_eff * c.overlap);
       ft = -st * s;
       const Real f2 = ft.squaredNorm();
       if (f2 > fmax * fmax) {
@@ -66,6 +66,7 @@ struct MindlinNoSlip {
     h[0] = s.x();
     h[1] = s.y();
     h[2] = s.z();
+    o.energy += 0.5 * st * s.squaredNorm();  // the spring at the current stiffness (S_t changes with the overlap)
     o.force += ft;
     const Vec3 nxf = n.cross(ft);
     o.torque_i -= (c.r_i - 0.5 * c.overlap) * nxf;

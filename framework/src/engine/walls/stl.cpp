@@ -65,6 +65,30 @@ StlWall::StlWall(StlTriangles mesh, Index material, Motion motion, std::string p
   if (mesh_.triangles.empty()) throw ConfigError(SourceLocation{}, "file", "mesh wall without triangles");
   parts_ = {{std::move(part_name), material}};
   build_grid();
+  // closed = every (undirected) edge belongs to exactly two triangles
+  std::map<std::pair<Index, Index>, int> edges;
+  for (const auto& t : mesh_.triangles)
+    for (int k = 0; k < 3; ++k) {
+      Index a = t[static_cast<std::size_t>(k)], b = t[static_cast<std::size_t>((k + 1) % 3)];
+      if (a > b) std::swap(a, b);
+      ++edges[{a, b}];
+    }
+  closed_ = std::all_of(edges.begin(), edges.end(), [](const auto& e) { return e.second == 2; });
+  if (closed_ && motion_.type == Motion::Type::rotation) {
+    const Vec3 a = motion_.axis.normalized();
+    Real smin = std::numeric_limits<Real>::infinity(), smax = -smin, rmax = 0;
+    for (const auto& v : mesh_.vertices) {
+      const Vec3 d = v - motion_.center;
+      const Real s = d.dot(a);
+      smin = std::min(smin, s);
+      smax = std::max(smax, s);
+      rmax = std::max(rmax, (d - s * a).norm());
+    }
+    drum_frame_.origin = motion_.center + smin * a;
+    drum_frame_.axis = a;
+    drum_frame_.radius = rmax;
+    drum_frame_.length = smax - smin;
+  }
   for (const auto& v : mesh_.vertices) {
     Real arm = 0;
     if (motion_.type == Motion::Type::rotation) {
@@ -220,7 +244,35 @@ void StlWall::evaluate(const SphereArrays& sp, std::span<const WallCandidate> ca
   }
 }
 
-Real StlWall::clearance(const Vec3&) const { return std::numeric_limits<Real>::infinity(); }
+Real StlWall::clearance(const Vec3& xw) const {
+  if (!closed_) return std::numeric_limits<Real>::infinity();
+  const Vec3 p = motion_.inverse(xw, time_);
+  Real winding = 0, d2 = std::numeric_limits<Real>::infinity();
+  for (const auto& t : mesh_.triangles) {
+    const Vec3& a = mesh_.vertices[static_cast<std::size_t>(t[0])];
+    const Vec3& b = mesh_.vertices[static_cast<std::size_t>(t[1])];
+    const Vec3& c = mesh_.vertices[static_cast<std::size_t>(t[2])];
+    int f;
+    d2 = std::min(d2, (p - triangle_closest_point_feature(p, a, b, c, f)).squaredNorm());
+    // solid angle of the triangle seen from p (Van Oosterom & Strackee 1983)
+    const Vec3 ra = a - p, rb = b - p, rc = c - p;
+    const Real la = ra.norm(), lb = rb.norm(), lc = rc.norm();
+    const Real num = ra.dot(rb.cross(rc));
+    const Real den = la * lb * lc + ra.dot(rb) * lc + rb.dot(rc) * la + rc.dot(ra) * lb;
+    winding += 2 * std::atan2(num, den);
+  }
+  const Real d = std::sqrt(d2);
+  return std::abs(winding) / (4 * kPi) > 0.5 ? d : -d;
+}
+
+Wall::Frame StlWall::frame() const {
+  Frame f = drum_frame_;
+  if (f.radius > 0) {  // the axis maps onto itself under the rotation; the origin is on it
+    f.origin = motion_.apply(drum_frame_.origin, time_);
+    f.axis = motion_.apply_direction(drum_frame_.axis, time_);
+  }
+  return f;
+}
 
 WallMesh StlWall::mesh() const {
   WallMesh m;

@@ -37,7 +37,18 @@ class GRANUM_API StlWall final : public Wall {
   void find_candidates(const SphereArrays& spheres, Real skin, std::vector<WallCandidate>& out) const override;
   void evaluate(const SphereArrays& spheres, std::span<const WallCandidate> candidates,
                 std::span<WallContactGeom> out) const override;
+  // Signed distance to the mesh, positive inside a CLOSED mesh (every edge shared by exactly two triangles: a drum
+  // with its plates, a box), so that inserters place particles inside an STL container. Inside/outside comes from
+  // the generalised winding number (Jacobson et al. 2013: the solid angles of all triangles over 4 pi; |w| > 1/2
+  // inside, whatever the triangles' orientation). An open mesh (a chute, a funnel) has no inside: +infinity.
+  // O(triangles) per call: inserters call it, the time loop never does.
   Real clearance(const Vec3& x) const override;
+  bool closed() const { return closed_; }
+  // A closed mesh that rotates is taken as a drum: its frame (for the AOR, regime and mass-check observers and the
+  // inserters) has the rotation axis, the base centre at the axis end the axis points away from (smallest
+  // coordinate along it), the largest vertex distance from the axis as radius and the extent along it as length.
+  // Other meshes have the identity frame (radius 0: not a drum).
+  Frame frame() const override;
   WallMesh mesh() const override;
   Vec3 angular_velocity() const override { return motion_.angular_velocity(time_); }
   Real surface_speed_bound() const override;
@@ -54,6 +65,8 @@ class GRANUM_API StlWall final : public Wall {
   std::array<int, 3> dims_{1, 1, 1};
   std::vector<Index> cell_start_, cell_items_;
   Real max_arm_ = 0;  // largest vertex distance from the rotation centre (speed bound)
+  bool closed_ = false;
+  Frame drum_frame_{};  // t = 0, radius 0 unless a closed rotating mesh
 };
 
 }  // namespace granum
