@@ -113,6 +113,16 @@ int main(int argc, char** argv) {
                   "(%.0f B/sphere above the empty process), state hash %016llx\n",
                   ns, d.length, th, steps, el, rate, cps, mean_contacts, sim.n_rebuilds() - reb0, bytes_per_sphere,
                   incr_per_sphere, hash);
+      {  // the engine's arrays by item (vector capacities), bytes per sphere
+        std::size_t total = 0;
+        std::printf("  engine arrays per sphere:");
+        for (const auto& [item, bytes] : sim.memory_bytes()) {
+          total += bytes;
+          std::printf(" %s %.0f", item.c_str(), static_cast<double>(bytes) / static_cast<double>(ns));
+        }
+        std::printf(" | total %.0f B (neighbour slots per sphere %.2f)\n", static_cast<double>(total) / static_cast<double>(ns),
+                    static_cast<double>(sim.n_neighbour_pairs()) / static_cast<double>(ns));
+      }
       std::printf("JSON {\"bench\":\"drum_spheres\",\"spheres\":%zu,\"drum_length_m\":%.3f,\"threads\":%ld,"
                   "\"steps\":%ld,\"dt\":%.3g,\"seconds\":%.4f,\"sphere_steps_per_s\":%.5e,\"contacts_per_sphere\":%.3f,"
                   "\"rebuilds\":%lld,\"peak_rss_bytes_per_sphere\":%.1f,\"rss_increment_bytes_per_sphere\":%.1f,"

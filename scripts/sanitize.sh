@@ -17,9 +17,21 @@ build=${GRANUM_ASAN_BUILD_DIR:-build-asan}
 jobs=${GRANUM_ASAN_JOBS:-$(nproc 2>/dev/null || echo 2)}
 wanted=${GRANUM_ASAN_TARGETS:-}
 
-# -O1 -g: readable stack traces, tests still fast enough; ASan itself costs ~2x.
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
-      -DGRANUM_SANITIZE=ON -DGRANUM_BUILD_BENCHMARKS=OFF -DGRANUM_BUILD_TESTS=ON >/dev/null
+# With clang++-14 (installed by scripts/install_deps.sh) this is ONE build for both CI gates: every target gets
+# -fsanitize=address,undefined plus the libFuzzer coverage hooks (tests/fuzz/fuzz_hook.cmake), the test suite runs
+# in it, and scripts/fuzz.sh then runs the fuzz targets of the same build (GRANUM_FUZZ_BUILD_DIR=build-asan,
+# GRANUM_FUZZ_NO_BUILD=1): one instrumented build of the whole tree instead of two. Without clang: g++ with
+# GRANUM_SANITIZE (no fuzz targets). -O1 -g: readable stack traces, tests still fast enough.
+cxx=${GRANUM_ASAN_CXX:-clang++-14}
+if command -v "$cxx" > /dev/null; then
+  cmake -S . -B "$build" -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
+        -DGRANUM_BUILD_BENCHMARKS=OFF -DGRANUM_BUILD_TESTS=ON \
+        -DCMAKE_PROJECT_Granum_INCLUDE="$(pwd)/tests/fuzz/fuzz_hook.cmake" >/dev/null
+else
+  echo "sanitize.sh: $cxx not found: g++ -fsanitize=address,undefined, no fuzz targets"
+  cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
+        -DGRANUM_SANITIZE=ON -DGRANUM_BUILD_BENCHMARKS=OFF -DGRANUM_BUILD_TESTS=ON >/dev/null
+fi
 
 filter=""
 if [ -n "$wanted" ]; then

@@ -21,6 +21,8 @@ fi
 if [ "${GRANUM_TEST_FUZZ:-1}" != 0 ]; then
   if command -v clang++-14 > /dev/null; then
     t=$(date +%s)
+    # the fuzz targets were built with the sanitizer pass (one instrumented build); without it, fuzz.sh builds them
+    if [ "${GRANUM_TEST_SANITIZE:-1}" != 0 ]; then export GRANUM_FUZZ_BUILD_DIR=build-asan GRANUM_FUZZ_NO_BUILD=1; fi
     GRANUM_FUZZ_SECONDS=${GRANUM_FUZZ_SECONDS:-30} scripts/fuzz.sh
     echo "test.sh: fuzzing: $(( $(date +%s) - t )) s"
   else

@@ -8,5 +8,8 @@ foreach(p good bad_abi no_entry duplicate empty)
   set_target_properties(granum_test_${p} PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden
                         LIBRARY_OUTPUT_DIRECTORY "${test_plugin_dir}/$<IF:$<STREQUAL:${p},good>,good,bad>")
   target_link_options(granum_test_${p} PRIVATE -Wl,--no-undefined)
+  if(GRANUM_FUZZ)  # clang sanitizer build: the runtimes live in the executable (see tests/fuzz/CMakeLists.txt)
+    target_link_options(granum_test_${p} PRIVATE -Wl,-z,undefs)
+  endif()
 endforeach()
 set(GRANUM_TEST_PLUGIN_DIR "${test_plugin_dir}" PARENT_SCOPE)

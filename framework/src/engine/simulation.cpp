@@ -507,8 +507,6 @@ void Simulation::Impl::compute_forces(Real t_force) {
           T += o.tj;
         }
       }
-      sF[i] = F;
-      sT[i] = T;
       ccount[i] = cnt;
       FB += F;
       TB += T + (sp.x[i] - b.x[kb]).cross(F);
@@ -674,8 +672,6 @@ Index Simulation::add_body(Index shape, const Vec3& x, const Quat& q, const Vec3
     }
   }
   const std::size_t n = sp.size();
-  m.sF.resize(n, Vec3::Zero());
-  m.sT.resize(n, Vec3::Zero());
   m.x_build.resize(n, Vec3::Zero());
   m.ccount.resize(n, 0);
   m.need_rebuild = true;

@@ -77,7 +77,7 @@ struct Simulation::Impl {
   bool second_order = true;
 
   // per sphere
-  std::vector<Vec3> sF, sT, x_build;
+  std::vector<Vec3> x_build;
   std::vector<std::uint8_t> lone;  // the sphere is its body's only sphere, at the COM (sphere centre = body x)
   std::vector<int> ccount;
   // contact slots: [0, P) sphere pairs sorted by (i, j); [P, P + W) wall candidates, grouped by wall, each group

@@ -114,8 +114,6 @@ void Simulation::save_state(ByteWriter& w) const {
   w.put(sp.body);
   w.put(sp.material);
   w.put(m.lone);
-  w.put(m.sF);
-  w.put(m.sT);
   w.put(m.ccount);
   w.put(m.x_build);
   w.section("contacts");
@@ -205,13 +203,11 @@ void Simulation::load_state(ByteReader& r) {
   r.get(sp.body);
   r.get(sp.material);
   r.get(m.lone);
-  r.get(m.sF);
-  r.get(m.sT);
   r.get(m.ccount);
   r.get(m.x_build);
   const std::size_t ns = sp.x.size();
   require(sp.offset.size() == ns && sp.radius.size() == ns && sp.body.size() == ns && sp.material.size() == ns &&
-              m.lone.size() == ns && m.sF.size() == ns && m.sT.size() == ns && m.ccount.size() == ns &&
+              m.lone.size() == ns && m.ccount.size() == ns &&
               m.x_build.size() == ns,
           "sphere arrays");
   Index next = 0;
@@ -286,6 +282,28 @@ void Simulation::load_state(ByteReader& r) {
   load_plugins(r, m.s.observers, m.s.observer_names, "observer", m.view);
   r.section("end");
   if (!r.at_end()) throw CheckpointError("checkpoint has trailing bytes after its state");
+}
+
+std::map<std::string, std::size_t> Simulation::memory_bytes() const {
+  const Impl& m = *p_;
+  auto cap = [](const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
+  const auto& b = m.st.bodies;
+  const auto& sp = m.st.spheres;
+  std::map<std::string, std::size_t> out;
+  out["bodies"] = cap(b.x) + cap(b.v) + cap(b.q) + cap(b.L) + cap(b.omega) + cap(b.force) + cap(b.torque) +
+                  cap(b.mass) + cap(b.inertia) + cap(b.shape) + cap(b.first_sphere) + cap(b.n_spheres);
+  out["spheres"] = cap(sp.x) + cap(sp.offset) + cap(sp.radius) + cap(sp.body) + cap(sp.material) + cap(m.lone);
+  out["sphere_scratch"] = cap(m.x_build) + cap(m.ccount) + cap(m.csr_start);
+  out["cells"] = cap(m.cell_start) + cap(m.cell_items) + cap(m.sphere_cell);
+  out["pairs"] = cap(m.pi) + cap(m.pj) + cap(m.wc) + cap(m.wg) + cap(m.touch) + cap(m.oidx) + cap(m.csr_e);
+  out["history"] = cap(m.hist);
+  std::size_t co = cap(m.chunk_out);
+  for (const auto& c : m.chunk_out) co += cap(c);
+  out["contact_outputs"] = co;
+  std::size_t sc = 0;
+  for (const auto& s : m.scratch) sc += cap(s.in) + cap(s.out) + cap(s.hist) + cap(s.slot);
+  out["batch_scratch"] = sc;
+  return out;
 }
 
 std::uint64_t Simulation::state_digest() const {

@@ -155,6 +155,8 @@ class GRANUM_API Simulation final : public InsertionTarget {
   std::uint64_t state_digest() const;
   // Runs the instability checks now (throws SimulationError).
   void check_health() const;
+  // Bytes held by the engine's arrays (vector capacities), by item, for memory budgets (benchmarks/drum_spheres).
+  std::map<std::string, std::size_t> memory_bytes() const;
 
   // --- state
   const ParticleState& state() const;
