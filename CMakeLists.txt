@@ -31,7 +31,7 @@ find_package(OpenMP)
 # Warnings for Granum's own code only (never for third-party headers: they come in as SYSTEM).
 add_library(granum_warnings INTERFACE)
 # -Wno-restrict: GCC 12 reports false -Wrestrict positives inside <string> at -O2/-O3 (GCC bug 105329).
-target_compile_options(granum_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-restrict)
+target_compile_options(granum_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 if(GRANUM_WERROR)
   target_compile_options(granum_warnings INTERFACE -Werror)
 endif()

@@ -60,6 +60,9 @@ fi
 # Child processes (the granum CLI spawned by the integration tests) inherit these options.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+# The slow simulation tests (the small wheat drum, the kill -9 checkpoint test) run at a reduced size here: the
+# sanitizers check memory and UB, the full-size physics assertions ran in the normal suite.
+export GRANUM_TEST_REDUCED=1
 echo "sanitize.sh: ctest${filter:+ -R '$filter'} -LE install"
 if [ -n "$filter" ]; then
   ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 1800 -R "$filter" -LE install

@@ -4,13 +4,16 @@
 # count; a corrupted checkpoint is refused with exit code 2.
 set -euo pipefail
 granum="$1"; scenario="$2"
+# GRANUM_TEST_REDUCED=1 (CI's sanitizer pass): 40 seeds and 0.35 s, the same checks
+reduced=()
+[ "${GRANUM_TEST_REDUCED:-0}" = 1 ] && reduced=(--set inserters.fill.count=40 --set simulation.duration=0.35)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-"$granum" run "$scenario" --output "$work/full" > "$work/full.txt" 2>&1
+"$granum" run "$scenario" "${reduced[@]}" --output "$work/full" > "$work/full.txt" 2>&1
 # The same run, killed once a few checkpoints exist (waiting for the third so that settling is over).
-"$granum" run "$scenario" --output "$work/killed" > "$work/killed.txt" 2>&1 &
+"$granum" run "$scenario" "${reduced[@]}" --output "$work/killed" > "$work/killed.txt" 2>&1 &
 pid=$!
-for _ in $(seq 1 1200); do
+for _ in $(seq 1 30000); do
   n=$( (ls "$work/killed/checkpoints" 2>/dev/null || true) | grep -c '\.gck$' || true)
   [ "$n" -ge 3 ] && break
   sleep 0.02

@@ -131,14 +131,24 @@ TEST_CASE("small wheat drum: AOR finite, in (10, 70) deg, and larger with partic
   write(d / "drum.toml", small_drum());
   Real aor[2] = {0, 0};
   const double mu[2] = {0.1, 0.5};
-  for (int k = 0; k < 2; ++k) {
+  // GRANUM_TEST_REDUCED=1 (the sanitizer pass of CI, scripts/sanitize.sh): one short run of 40 seeds, checked for a
+  // clean exit and well-formed outputs only; the physics (the AOR and its growth with friction) is asserted by the
+  // full-size run of the normal suite.
+  const char* env = std::getenv("GRANUM_TEST_REDUCED");
+  const bool reduced = env && std::string(env) == "1";
+  for (int k = 0; k < (reduced ? 1 : 2); ++k) {
     const fs::path out = d / ("run_" + std::to_string(k));
     const int rc = run_granum("run \"" + (d / "drum.toml").string() + "\" --output \"" + out.string() +
-                                  "\" --set 'interactions.\"wheat-wheat\".static_friction=" + std::to_string(mu[k]) + "'",
+                                  "\" --set 'interactions.\"wheat-wheat\".static_friction=" + std::to_string(mu[k]) + "'" +
+                                  (reduced ? " --set simulation.duration=0.3 --set inserters.fill.count=40" : ""),
                               d / ("log_" + std::to_string(k) + ".txt"));
     INFO(slurp(d / ("log_" + std::to_string(k) + ".txt")));
     REQUIRE(rc == 0);
     const auto j = nlohmann::json::parse(slurp(out / "results.json"));
+    if (reduced) {
+      WARN("reduced size (GRANUM_TEST_REDUCED=1): outputs checked, not the AOR");
+      continue;
+    }
     REQUIRE(j["results"].contains("aor.aor_mean_deg"));
     REQUIRE(j["results"]["aor.aor_mean_deg"].is_number());
     aor[k] = j["results"]["aor.aor_mean_deg"].get<double>();
@@ -151,7 +161,7 @@ TEST_CASE("small wheat drum: AOR finite, in (10, 70) deg, and larger with partic
     CHECK(fs::exists(out / "aor_sample_3.svg"));
   }
   INFO("AOR(mu_s = 0.1) = " << aor[0] << " deg, AOR(mu_s = 0.5) = " << aor[1] << " deg");
-  CHECK(aor[1] >= aor[0] + 5.0);
+  if (!reduced) CHECK(aor[1] >= aor[0] + 5.0);
 
   // The VTK output of the first run: every file the .pvd lists is well-formed XML with 3 coordinates per point and
   // whole seeds; the last particle frame holds every sphere of the final state.

@@ -158,23 +158,33 @@ void Simulation::Impl::rebuild() {
       lo = lo.cwiseMin(sp.x[i]);
       hi = hi.cwiseMax(sp.x[i]);
     }
+    // A non-finite position would make the grid meaningless: the health check names the body (and throws).
+    if (!(hi - lo).allFinite()) maybe_check(true);
+    // The grid spans at most the domain of the instability check: a body that escaped (until the next check
+    // reports it) falls into a boundary cell instead of stretching the grid over metres (exact distances are still
+    // tested, so nothing spurious touches).
+    if (domain_lo.allFinite() && domain_hi.allFinite()) {
+      lo = lo.cwiseMax(domain_lo);
+      hi = hi.cwiseMin(domain_hi).cwiseMax(lo);
+    }
+    // Cells grow until the grid has at most ~8 cells per sphere; counted in floating point, so a body far away
+    // (about to be reported as out of the domain) cannot overflow the integer cell counts.
     Real c = cell;
     int dims[3];
     for (;;) {
-      std::size_t total = 1;
-      for (int k = 0; k < 3; ++k) {
-        dims[k] = static_cast<int>((hi[k] - lo[k]) / c) + 1;
-        total *= static_cast<std::size_t>(dims[k]);
-      }
-      if (total <= 8 * n + 64) break;
-      c *= 1.25;
+      Real total = 1;
+      for (int k = 0; k < 3; ++k) total *= std::floor((hi[k] - lo[k]) / c) + 1;
+      if (total <= static_cast<Real>(8 * n + 64)) break;
+      c *= std::max<Real>(1.25, std::cbrt(total / static_cast<Real>(8 * n + 64)));
     }
+    for (int k = 0; k < 3; ++k) dims[k] = static_cast<int>((hi[k] - lo[k]) / c) + 1;
     const std::size_t nc = static_cast<std::size_t>(dims[0]) * dims[1] * dims[2];
     sphere_cell.resize(n);
     cell_start.assign(nc + 1, 0);
     for (std::size_t i = 0; i < n; ++i) {
       int ix[3];
-      for (int k = 0; k < 3; ++k) ix[k] = std::min(dims[k] - 1, static_cast<int>((sp.x[i][k] - lo[k]) / c));
+      for (int k = 0; k < 3; ++k)
+        ix[k] = static_cast<int>(std::clamp<Real>(std::floor((sp.x[i][k] - lo[k]) / c), 0, dims[k] - 1));
       const Index cid = static_cast<Index>((static_cast<std::size_t>(ix[0]) * dims[1] + ix[1]) * dims[2] + ix[2]);
       sphere_cell[i] = cid;
       ++cell_start[static_cast<std::size_t>(cid) + 1];

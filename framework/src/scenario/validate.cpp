@@ -215,7 +215,9 @@ ParamTable validate_table(const toml::table& table, const ParamSchema& schema, c
 
 toml::table to_toml(const ParamTable& params) {
   toml::table t;
-  for (const auto& [k, v] : params.values()) {
+  for (const auto& kv : params.values()) {
+    const std::string& k = kv.first;  // not a structured binding: clang 14 cannot capture those in a lambda
+    const auto& v = kv.second;
     std::visit(
         [&](const auto& x) {
           using T = std::decay_t<decltype(x)>;
