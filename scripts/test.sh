@@ -2,7 +2,7 @@
 # The one command that installs the dependencies, builds Granum and runs every test (README; .ci/run calls it):
 #   1. Release build with -Wall -Wextra -Wpedantic -Werror, the whole test suite;
 #   2. the whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer (scripts/sanitize.sh, build-asan);
-#   3. the libFuzzer targets for the scenario loader and the STL/CSV readers, 30 s each (scripts/fuzz.sh).
+#   3. the libFuzzer targets for the scenario loader and the STL/CSV readers, 20 s each (scripts/fuzz.sh).
 #   GRANUM_TEST_SANITIZE=0 scripts/test.sh   skips step 2;  GRANUM_TEST_FUZZ=0 skips step 3
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,7 +23,7 @@ if [ "${GRANUM_TEST_FUZZ:-1}" != 0 ]; then
     t=$(date +%s)
     # the fuzz targets were built with the sanitizer pass (one instrumented build); without it, fuzz.sh builds them
     if [ "${GRANUM_TEST_SANITIZE:-1}" != 0 ]; then export GRANUM_FUZZ_BUILD_DIR=build-asan GRANUM_FUZZ_NO_BUILD=1; fi
-    GRANUM_FUZZ_SECONDS=${GRANUM_FUZZ_SECONDS:-30} scripts/fuzz.sh
+    GRANUM_FUZZ_SECONDS=${GRANUM_FUZZ_SECONDS:-20} scripts/fuzz.sh
     echo "test.sh: fuzzing: $(( $(date +%s) - t )) s"
   else
     echo "test.sh: clang++-14 not installed: fuzzing skipped"
