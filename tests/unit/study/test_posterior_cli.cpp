@@ -10,6 +10,7 @@
 
 #include "granum/io/json_file.hpp"
 #include "granum/study/study_cli.hpp"
+#include "cli_test_helpers.hpp"
 
 using granum::study::run_study_cli;
 namespace fs = std::filesystem;
@@ -17,20 +18,8 @@ namespace fs = std::filesystem;
 namespace {
 const std::string kPaper = std::string(GRANUM_SHARED_DIR) + "/data/paper/";
 const std::string kExample = std::string(GRANUM_SOURCE_DIR) + "/examples/paper/";
-fs::path temp_dir() {
-  const fs::path d = fs::temp_directory_path() / ("granum_posterior_cli_test_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
-struct Capture {
-  std::ostringstream out, err;
-  std::streambuf* old_out = std::cout.rdbuf(out.rdbuf());
-  std::streambuf* old_err = std::cerr.rdbuf(err.rdbuf());
-  ~Capture() {
-    std::cout.rdbuf(old_out);
-    std::cerr.rdbuf(old_err);
-  }
-};
+fs::path temp_dir() { return granum::test::cli_temp_dir("granum_posterior_cli_test_"); }
+using granum::test::Capture;
 }  // namespace
 
 TEST_CASE("study posterior: the paper's 90° calibration through the CLI", "[cli][posterior][paper]") {

@@ -10,28 +10,15 @@
 #include <unistd.h>
 
 #include "granum/study/study_cli.hpp"
+#include "cli_test_helpers.hpp"
 
 using granum::study::run_study_cli;
 namespace fs = std::filesystem;
 
 namespace {
 const std::string kPaper = std::string(GRANUM_SHARED_DIR) + "/data/paper/";
-fs::path temp_dir() {
-  // Per process: ctest runs the test cases of this executable in parallel, each in its own process.
-  const fs::path d = fs::temp_directory_path() / ("granum_study_cli_test_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
-// Captures std::cout and std::cerr while alive, so the tests can check the messages (and stay quiet).
-struct Capture {
-  std::ostringstream out, err;
-  std::streambuf* old_out = std::cout.rdbuf(out.rdbuf());
-  std::streambuf* old_err = std::cerr.rdbuf(err.rdbuf());
-  ~Capture() {
-    std::cout.rdbuf(old_out);
-    std::cerr.rdbuf(old_err);
-  }
-};
+fs::path temp_dir() { return granum::test::cli_temp_dir("granum_study_cli_test_"); }
+using granum::test::Capture;
 double anova(const nlohmann::json& j, const std::string& source, const char* key) {
   for (const auto& r : j["anova"])
     if (r["source"] == source) return r[key].get<double>();
