@@ -28,6 +28,23 @@ find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenMP)
 
+# MPI deals the runs of a campaign or a simulation-backed trace over ranks (docs/scaling.md). Optional: AUTO uses it
+# when find_package(MPI) finds it, ON requires it, OFF builds without it (mpirun is then refused, not misused).
+set(GRANUM_WITH_MPI AUTO CACHE STRING "Build the MPI run farm: AUTO, ON or OFF")
+set_property(CACHE GRANUM_WITH_MPI PROPERTY STRINGS AUTO ON OFF)
+# Granum calls MPI's C API from C++: the CXX component (the project enables no C compiler), without the deprecated
+# C++ bindings.
+set(MPI_CXX_SKIP_MPICXX ON CACHE BOOL "Build without the MPI-2 C++ bindings")
+set(GRANUM_MPI_FOUND OFF)
+if(GRANUM_WITH_MPI STREQUAL "AUTO")
+  find_package(MPI COMPONENTS CXX)
+  set(GRANUM_MPI_FOUND ${MPI_CXX_FOUND})
+elseif(GRANUM_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  set(GRANUM_MPI_FOUND ON)
+endif()
+message(STATUS "Granum MPI run farm: ${GRANUM_MPI_FOUND} (GRANUM_WITH_MPI=${GRANUM_WITH_MPI})")
+
 # Warnings for Granum's own code only (never for third-party headers: they come in as SYSTEM).
 add_library(granum_warnings INTERFACE)
 # -Wno-restrict: GCC 12 reports false -Wrestrict positives inside <string> at -O2/-O3 (GCC bug 105329).

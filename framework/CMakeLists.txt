@@ -29,12 +29,17 @@ granum_module(geometry DEPENDS granum_core)
 granum_module(analysis DEPENDS granum_geometry granum_io)
 granum_module(output DEPENDS granum_geometry granum_io)
 granum_module(study DEPENDS granum_io)
-granum_module(trace DEPENDS granum_study)
+granum_module(trace DEPENDS granum_study granum_campaign)  # campaign: the run farm of simulation-backed traces
 granum_module(engine DEPENDS granum_geometry granum_analysis granum_output)
 granum_module(scenario DEPENDS granum_engine)
 granum_module(campaign DEPENDS granum_study granum_scenario)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(granum_engine PUBLIC OpenMP::OpenMP_CXX)
+endif()
+# MPI is private to the campaign module (mpi_context.cpp): no public header includes mpi.h.
+if(GRANUM_MPI_FOUND)
+  target_link_libraries(granum_campaign PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(granum_campaign PRIVATE GRANUM_HAVE_MPI=1)
 endif()
 
 get_property(modules GLOBAL PROPERTY GRANUM_MODULES)
@@ -54,6 +59,9 @@ target_link_libraries(granum PUBLIC Eigen3::Eigen fmt::fmt spdlog::spdlog tomlpl
                       PRIVATE nlohmann_json::nlohmann_json Boost::filesystem $<BUILD_INTERFACE:granum_warnings>)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(granum PUBLIC OpenMP::OpenMP_CXX)
+endif()
+if(GRANUM_MPI_FOUND)
+  target_link_libraries(granum PRIVATE MPI::MPI_CXX)
 endif()
 set_target_properties(granum PROPERTIES OUTPUT_NAME granum VERSION ${PROJECT_VERSION} SOVERSION 0
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)

@@ -7,6 +7,7 @@ packages=(
   libspdlog-dev libfmt-dev catch2 libtomlplusplus-dev nlohmann-json3-dev
   python3
   clang-14 libclang-rt-14-dev   # libFuzzer for the fuzz targets (scripts/fuzz.sh)
+  libopenmpi-dev openmpi-bin    # optional MPI run farm (GRANUM_WITH_MPI, docs/scaling.md)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,5 +1,6 @@
 // `granum study run STUDY.toml`: the campaign (every design point a scenario run, resumable), then the response
-// surface of each response over the finished points and, with goals, the desirability optimisation.
+// surface of each response over the finished points and, with goals, the desirability optimisation. Under mpirun
+// the points are dealt over the ranks (campaign/run_farm.hpp); only the primary rank reports and fits.
 #include <fmt/format.h>
 
 #include <cmath>
@@ -7,6 +8,7 @@
 
 #include "cli_common.hpp"
 #include "granum/campaign/campaign_runner.hpp"
+#include "granum/campaign/mpi_context.hpp"
 #include "granum/io/json_file.hpp"
 #include "granum/study/fit_json.hpp"
 #include "granum/study/model_terms.hpp"
@@ -17,7 +19,9 @@ namespace granum::cli {
 
 namespace fs = std::filesystem;
 
-int cmd_study_run(Args& a) {
+namespace {
+
+int study_run(Args& a) {
   std::string file, output;
   campaign::CampaignOptions opt;
   bool drop_failed = false;
@@ -57,9 +61,14 @@ int cmd_study_run(Args& a) {
   std::error_code ec;
   opt.granum_exe = fs::read_symlink("/proc/self/exe", ec);
   opt.progress = [](const std::string& line) { fmt::print(stderr, "{}\n", line); };
-  fmt::print(stderr, "study {}: {} design points x {} replicates -> {}\n", file, spec.design.runs(), spec.replicates,
-             opt.output.string());
+  if (campaign::mpi_primary()) {
+    fmt::print(stderr, "study {}: {} design points x {} replicates -> {}{}\n", file, spec.design.runs(),
+               spec.replicates, opt.output.string(),
+               campaign::mpi_size() > 1 ? fmt::format(" over {} MPI ranks", campaign::mpi_size()) : std::string());
+  }
   const auto res = campaign::run_campaign(spec, opt);
+  // Every rank holds the full table; one reports and fits, so the fit files have one writer.
+  if (!campaign::mpi_primary()) return kOk;
   fmt::print("campaign: {} done now, {} already done, {} failed; table {}\n", res.done, res.skipped, res.failed,
              (opt.output / "results.csv").string());
 
@@ -116,6 +125,13 @@ int cmd_study_run(Args& a) {
     }
   }
   return rc;
+}
+
+}  // namespace
+
+int cmd_study_run(Args& a) {
+  campaign::MpiSession mpi;  // a no-op unless launched by mpirun
+  return mpi.guard([&a] { return study_run(a); });
 }
 
 }  // namespace granum::cli

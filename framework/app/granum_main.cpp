@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "cli_common.hpp"
+#include "granum/campaign/mpi_context.hpp"
 #include "granum/diagnostics.hpp"
 #include "granum/study/study_cli.hpp"
 #include "granum/trace/trace_cli.hpp"
@@ -74,7 +75,8 @@ int main(int argc, char** argv) {
     }
     if (cmd == "trace") {
       std::vector<std::string> rest(a.items.begin() + static_cast<long>(a.pos), a.items.end());
-      return trace::run_trace_cli(rest);
+      campaign::MpiSession mpi;  // a simulation-backed trace deals its runs over the ranks under mpirun
+      return mpi.guard([&rest] { return trace::run_trace_cli(rest); });
     }
     fmt::print(stderr, "granum: unknown command '{}'\n\n", cmd);
     usage(stderr);

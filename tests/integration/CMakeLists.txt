@@ -43,3 +43,20 @@ add_test(NAME "integration: a failed campaign point is recorded and the fit refu
                  ${CMAKE_SOURCE_DIR}/tests/data/studies/tiny_study_failing.toml)
 set_tests_properties("integration: a failed campaign point is recorded and the fit refused until --drop-failed"
                      PROPERTIES LABELS "integration;campaign" TIMEOUT 600)
+
+# A campaign over two MPI ranks runs each point once, matches the single-process table, and resumes after kill -9.
+if(GRANUM_MPI_FOUND)
+  add_test(NAME "integration: campaign over 2 MPI ranks matches the single-process one and resumes after kill -9"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_mpi.sh $<TARGET_FILE:granum_cli>
+                   ${CMAKE_SOURCE_DIR}/tests/data/studies/tiny_study.toml ${MPIEXEC_EXECUTABLE})
+  set_tests_properties("integration: campaign over 2 MPI ranks matches the single-process one and resumes after kill -9"
+                       PROPERTIES LABELS "integration;campaign;mpi" TIMEOUT 600)
+endif()
+
+# The simulation-backed trace through real runs of a tiny drum: a hidden rough plate is found, its friction
+# recovered, the error brought to the noise; two inseparable candidates are not picked; clean data add nothing.
+add_test(NAME "integration: simulation-backed trace finds a hidden effect in a tiny drum (positive, confounded, negative)"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/simulation_trace.sh $<TARGET_FILE:granum_cli>
+                 ${CMAKE_SOURCE_DIR}/tests/data/trace_sim)
+set_tests_properties("integration: simulation-backed trace finds a hidden effect in a tiny drum (positive, confounded, negative)"
+                     PROPERTIES LABELS "integration;trace" TIMEOUT 1200)

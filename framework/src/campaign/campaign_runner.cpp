@@ -1,25 +1,15 @@
 #include "granum/campaign/campaign_runner.hpp"
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <fmt/format.h>
 
-#include <chrono>
+#include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <map>
-#include <nlohmann/json.hpp>
-#include <sstream>
-#include <thread>
 
+#include "granum/campaign/mpi_context.hpp"
+#include "granum/campaign/run_farm.hpp"
 #include "granum/core/atomic_file.hpp"
 #include "granum/diagnostics.hpp"
 #include "granum/io/csv_table.hpp"
-
-extern char** environ;
 
 namespace granum::campaign {
 
@@ -36,50 +26,107 @@ std::string csv_escape(const std::string& s) {
   return o + "\"";
 }
 
-// A point is done when its run folder holds a results.json with every response.
-bool read_point(const StudySpec& spec, const fs::path& run_dir, PointResult& r) {
-  const fs::path f = run_dir / "results.json";
+// --- the campaign's plan: points in run order, each a farm request ---
+
+double actual_value(const Factor& f, double coded) { return 0.5 * (f.low + f.high) + coded * 0.5 * (f.high - f.low); }
+
+void check_folder(const StudySpec& spec, const CampaignOptions& opt) {
   std::error_code ec;
-  if (!fs::exists(f, ec)) return false;
-  try {
-    std::ifstream in(f);
-    nlohmann::json j = nlohmann::json::parse(in);
-    r.responses.clear();
-    for (const auto& resp : spec.responses) {
-      const auto& res = j.at("results");
-      if (!res.contains(resp.result)) {
-        r.status = "failed";
-        r.error = "result '" + resp.result + "' not produced by the run (check the observers)";
-        r.responses.assign(spec.responses.size(), NAN);
-        return true;
-      }
-      r.responses.push_back(res.at(resp.result).get<double>());
-    }
-    r.wall_time_s = j.value("wall_time_s", 0.0);
-    r.status = "done";
-    if (j.contains("failures") && !j["failures"].empty()) {
-      r.status = "failed";
-      r.error = j["failures"][0].get<std::string>();
-    }
-    return true;
-  } catch (const std::exception&) {
-    return false;  // unreadable = not done (the run was killed before the atomic rename could not happen)
+  if (fs::exists(opt.output, ec) && !fs::is_empty(opt.output, ec) && !opt.resume && !opt.force) {
+    throw ConfigError(SourceLocation{spec.file.string(), 0, 0}, "",
+                      "campaign folder '" + opt.output.string() +
+                          "' is not empty: continue it with --resume, or start over with --force");
   }
 }
 
-std::string tail_of(const fs::path& log, std::size_t max_chars = 400) {
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string s = ss.str();
-  // Keep the last error line if there is one, else the tail.
-  const auto pos = s.rfind("error:");
-  if (pos != std::string::npos) s = s.substr(pos);
-  if (s.size() > max_chars) s = s.substr(s.size() - max_chars);
-  while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
-  for (auto& c : s)
-    if (c == '\n') c = ' ';
-  return s;
+// The design table, for the record.
+std::string design_csv(const StudySpec& spec) {
+  std::string d = "std_order,run_order,type";
+  for (const auto& f : spec.factors) d += "," + f.name + "_coded," + f.name;
+  d += "\n";
+  for (std::size_t i = 0; i < spec.design.runs(); ++i) {
+    d += fmt::format("{},{},{}", spec.design.std_order[i], spec.design.run_order[i], static_cast<int>(spec.design.type[i]));
+    for (std::size_t k = 0; k < spec.factors.size(); ++k) {
+      const double c = spec.design.coded(static_cast<long>(i), static_cast<long>(k));
+      d += fmt::format(",{:.17g},{:.17g}", c, actual_value(spec.factors[k], c));
+    }
+    d += "\n";
+  }
+  return d;
+}
+
+// Points in run order; replicates consecutive; all pending.
+std::vector<PointResult> plan_points(const StudySpec& spec) {
+  std::vector<std::size_t> order(spec.design.runs());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](auto a, auto b) { return spec.design.run_order[a] < spec.design.run_order[b]; });
+  std::vector<PointResult> points;
+  for (std::size_t i : order) {
+    for (int r = 1; r <= spec.replicates; ++r) {
+      PointResult p;
+      p.point = spec.design.std_order[i];
+      p.run_order = spec.design.run_order[i];
+      p.replicate = r;
+      for (std::size_t k = 0; k < spec.factors.size(); ++k)
+        p.factors.push_back(actual_value(spec.factors[k], spec.design.coded(static_cast<long>(i), static_cast<long>(k))));
+      p.responses.assign(spec.responses.size(), NAN);
+      p.status = "pending";
+      points.push_back(std::move(p));
+    }
+  }
+  return points;
+}
+
+// One point as a farm request: the study's extra sets, then the factors, then the replicate's seed.
+RunRequest point_request(const StudySpec& spec, const PointResult& p) {
+  RunRequest r;
+  r.name = point_name(p.point, p.replicate);
+  r.scenario = spec.scenario;
+  r.sets = spec.sets;
+  for (std::size_t k = 0; k < spec.factors.size(); ++k)
+    r.sets.push_back(fmt::format("{}={:.17g}", spec.factors[k].key, p.factors[k]));
+  r.sets.push_back(fmt::format("simulation.seed={}", spec.seed + p.replicate - 1));
+  return r;
+}
+
+FarmOptions farm_options(const StudySpec& spec, const CampaignOptions& opt) {
+  FarmOptions f;
+  f.output = opt.output;
+  f.granum_exe = opt.granum_exe;
+  f.resume = true;  // a done point is never run again, with --resume or --force alike (as the campaign always did)
+  f.jobs = std::max(1, opt.jobs > 0 ? opt.jobs : spec.jobs);
+  f.threads_per_run = opt.threads_per_run;
+  f.progress = opt.progress;
+  for (const auto& r : spec.responses) f.required_results.push_back(r.result);
+  return f;
+}
+
+void apply_outcome(const StudySpec& spec, const RunOutcome& o, PointResult& p) {
+  p.status = o.status;
+  p.error = o.error;
+  p.wall_time_s = o.wall_time_s;
+  p.responses.assign(spec.responses.size(), NAN);
+  if (o.status != "done") return;
+  for (std::size_t k = 0; k < spec.responses.size(); ++k) {
+    const auto it = o.results.find(spec.responses[k].result);
+    if (it != o.results.end()) p.responses[k] = it->second;
+  }
+}
+
+bool complete(const StudySpec& spec, const RunOutcome& o) {
+  if (o.status != "done") return false;
+  return std::all_of(spec.responses.begin(), spec.responses.end(),
+                     [&o](const Response& r) { return o.results.count(r.result) != 0; });
+}
+
+// Marks done every point the shared folder holds a complete run of: those finished before (resume) and, under
+// MPI, those other ranks finished since. Other points keep what this rank knows (pending, running, its own failures).
+void show_done_from_disk(const StudySpec& spec, const std::vector<RunRequest>& requests, const fs::path& out,
+                         std::vector<PointResult>& points) {
+  const auto outcomes = read_farm_outcomes(requests, out);
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (complete(spec, outcomes[i])) apply_outcome(spec, outcomes[i], points[i]);
 }
 
 }  // namespace
@@ -124,152 +171,43 @@ std::vector<PointResult> read_results(const StudySpec& spec, const fs::path& fol
 }
 
 CampaignResult run_campaign(const StudySpec& spec, const CampaignOptions& opt) {
-  CampaignResult res;
+  check_folder(spec, opt);
+  // No rank writes before every rank has checked the folder: a rank checking late would find the primary's files.
+  mpi_barrier();
   const fs::path out = opt.output;
-  std::error_code ec;
-  if (fs::exists(out, ec) && !fs::is_empty(out, ec) && !opt.resume && !opt.force) {
-    throw ConfigError(SourceLocation{spec.file.string(), 0, 0}, "",
-                      "campaign folder '" + out.string() +
-                          "' is not empty: continue it with --resume, or start over with --force");
+  CampaignResult res;
+  res.points = plan_points(spec);
+  std::vector<RunRequest> requests;
+  for (const auto& p : res.points) requests.push_back(point_request(spec, p));
+  const bool one_rank = mpi_size() == 1;
+  // One writer for the tables: the primary. With one rank it knows every outcome as it comes; with several it
+  // reads the other ranks' finished points back from the shared folder after each of its own.
+  if (mpi_primary()) {
+    fs::create_directories(out / "points");
+    write_file_atomically(out / "design.csv", design_csv(spec));
+    show_done_from_disk(spec, requests, out, res.points);
+    write_file_atomically(out / "results.csv", results_csv(spec, res.points));
   }
-  fs::create_directories(out / "points");
-
-  // The design table, for the record.
-  {
-    std::string d = "std_order,run_order,type";
-    for (const auto& f : spec.factors) d += "," + f.name + "_coded," + f.name;
-    d += "\n";
-    for (std::size_t i = 0; i < spec.design.runs(); ++i) {
-      d += fmt::format("{},{},{}", spec.design.std_order[i], spec.design.run_order[i], static_cast<int>(spec.design.type[i]));
-      for (std::size_t k = 0; k < spec.factors.size(); ++k) {
-        const double c = spec.design.coded(static_cast<long>(i), static_cast<long>(k));
-        const auto& f = spec.factors[k];
-        d += fmt::format(",{:.17g},{:.17g}", c, 0.5 * (f.low + f.high) + c * 0.5 * (f.high - f.low));
-      }
-      d += "\n";
-    }
-    write_file_atomically(out / "design.csv", d);
-  }
-
-  // Points in run order; replicates consecutive.
-  std::vector<std::size_t> order(spec.design.runs());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(),
-            [&](auto a, auto b) { return spec.design.run_order[a] < spec.design.run_order[b]; });
-  for (std::size_t i : order) {
-    for (int r = 1; r <= spec.replicates; ++r) {
-      PointResult p;
-      p.point = spec.design.std_order[i];
-      p.run_order = spec.design.run_order[i];
-      p.replicate = r;
-      for (std::size_t k = 0; k < spec.factors.size(); ++k) {
-        const auto& f = spec.factors[k];
-        p.factors.push_back(0.5 * (f.low + f.high) +
-                            spec.design.coded(static_cast<long>(i), static_cast<long>(k)) * 0.5 * (f.high - f.low));
-      }
-      p.responses.assign(spec.responses.size(), NAN);
-      p.status = "pending";
-      res.points.push_back(std::move(p));
-    }
-  }
-  // Resume: what is already done stays done.
-  std::vector<std::size_t> todo;
-  for (std::size_t n = 0; n < res.points.size(); ++n) {
-    auto& p = res.points[n];
-    const fs::path dir = out / "points" / point_name(p.point, p.replicate);
-    if (read_point(spec, dir, p) && p.status == "done") {
-      ++res.skipped;
-    } else {
-      p.status = "pending";
-      p.error.clear();
-      todo.push_back(n);
-    }
-  }
-  write_file_atomically(out / "results.csv", results_csv(spec, res.points));
-
-  const int jobs = std::max(1, opt.jobs > 0 ? opt.jobs : spec.jobs);
-  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int threads = opt.threads_per_run > 0 ? opt.threads_per_run : std::max(1, cores / jobs);
-  std::map<pid_t, std::size_t> running;
-  std::map<pid_t, std::chrono::steady_clock::time_point> started;
-  std::size_t next = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  int finished_now = 0;
-
-  auto launch = [&](std::size_t n) {
-    auto& p = res.points[n];
-    const std::string name = point_name(p.point, p.replicate);
-    const fs::path dir = out / "points" / name;
-    std::vector<std::string> args = {opt.granum_exe.string(), "run", spec.scenario.string(), "--output", dir.string(),
-                                     "--force", "--threads", std::to_string(threads)};
-    for (const auto& s : spec.sets) {
-      args.push_back("--set");
-      args.push_back(s);
-    }
-    for (std::size_t k = 0; k < spec.factors.size(); ++k) {
-      args.push_back("--set");
-      args.push_back(fmt::format("{}={:.17g}", spec.factors[k].key, p.factors[k]));
-    }
-    args.push_back("--set");
-    args.push_back(fmt::format("simulation.seed={}", spec.seed + p.replicate - 1));
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    const std::string log = (out / "points" / (name + ".log")).string();
-    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
-    posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-    pid_t pid = 0;
-    const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&fa);
-    if (rc != 0) throw SimulationError("cannot start " + opt.granum_exe.string() + ": " + std::strerror(rc));
-    running[pid] = n;
-    started[pid] = std::chrono::steady_clock::now();
-    p.status = "running";
+  FarmOptions farm = farm_options(spec, opt);
+  farm.on_started = [&res](std::size_t i) { res.points[i].status = "running"; };
+  farm.on_finished = [&](std::size_t i, const RunOutcome& o) {
+    if (!mpi_primary()) return;
+    apply_outcome(spec, o, res.points[i]);
+    if (!one_rank) show_done_from_disk(spec, requests, out, res.points);
+    write_file_atomically(out / "results.csv", results_csv(spec, res.points));
   };
-
-  while (next < todo.size() || !running.empty()) {
-    while (next < todo.size() && static_cast<int>(running.size()) < jobs) launch(todo[next++]);
-    int status = 0;
-    const pid_t pid = ::waitpid(-1, &status, 0);
-    if (pid < 0) {
-      if (errno == EINTR) continue;
-      break;
-    }
-    auto it = running.find(pid);
-    if (it == running.end()) continue;
-    const std::size_t n = it->second;
-    running.erase(it);
-    auto& p = res.points[n];
-    const std::string name = point_name(p.point, p.replicate);
-    const fs::path dir = out / "points" / name;
-    const bool exited_ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-    if (read_point(spec, dir, p) && p.status == "done" && exited_ok) {
+  const auto outcomes = run_farm(requests, farm);
+  for (std::size_t i = 0; i < outcomes.size(); ++i) {
+    apply_outcome(spec, outcomes[i], res.points[i]);
+    if (outcomes[i].skipped) {
+      ++res.skipped;
+    } else if (outcomes[i].status == "done") {
       ++res.done;
     } else {
-      p.status = "failed";
-      if (p.error.empty()) {
-        p.error = WIFSIGNALED(status) ? fmt::format("killed by signal {}", WTERMSIG(status))
-                                      : fmt::format("exit code {}: {}", WEXITSTATUS(status),
-                                                    tail_of(out / "points" / (name + ".log")));
-      }
-      p.responses.assign(spec.responses.size(), NAN);
       ++res.failed;
     }
-    p.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started[pid]).count();
-    ++finished_now;
-    write_file_atomically(out / "results.csv", results_csv(spec, res.points));
-    if (opt.progress) {
-      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const std::size_t left = todo.size() - static_cast<std::size_t>(finished_now);
-      const double eta = el / finished_now * static_cast<double>(left);
-      opt.progress(fmt::format("[{}/{}] {} {}{} — {:.1f} s; ETA {:.0f} s", res.skipped + finished_now,
-                               res.points.size(), name, p.status, p.error.empty() ? "" : " (" + p.error + ")",
-                               p.wall_time_s, eta));
-    }
   }
+  if (mpi_primary()) write_file_atomically(out / "results.csv", results_csv(spec, res.points));
   return res;
 }
 

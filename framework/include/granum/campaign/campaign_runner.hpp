@@ -3,6 +3,8 @@
 // own `granum run` process (a crash or a failed check costs one point, never the campaign). A point is done when
 // its results.json exists (written atomically by the run), so a killed campaign resumes with --resume and never
 // loses or repeats a finished point. The response table (results.csv) is rewritten atomically after every point.
+// The points run through the run farm (run_farm.hpp), so under mpirun they are dealt over the ranks; only the
+// primary rank (mpi_context.hpp) writes design.csv and results.csv.
 #include <filesystem>
 #include <functional>
 #include <string>
