@@ -11,9 +11,12 @@
 
 #include <fmt/format.h>
 
+#include "granum/campaign/mpi_context.hpp"
 #include "granum/core/atomic_file.hpp"
+#include "granum/diagnostics.hpp"
 #include "granum/io/csv_table.hpp"
 #include "granum/io/json_file.hpp"
+#include "granum/trace/simulation_trace.hpp"
 #include "granum/trace/trace.hpp"
 #include "granum/trace/trace_report.hpp"
 
@@ -30,7 +33,9 @@ const char* trace_usage() {
       --run-id names a seed / run-id column: observations sharing it are sub-samples of one run (averaged).
       several --response columns are wide replicates: 'all' (default) makes every value one observation
       (long form); 'mean' fits one row mean per row (when the columns are sub-samples of one run).
-  granum trace TRACE.toml
+  granum trace TRACE.toml [--jobs N] [--threads N]
+      a trace file whose [model] names a `scenario` is simulation-backed: its runs go through the engine
+      (resumable: finished runs are reused), under `mpirun -n N` dealt over the ranks.
 )";
 }
 
@@ -136,12 +141,49 @@ void run_trace_spec(const TraceSpec& spec) {
   std::cout << r.decision << "\n";
 }
 
+static int run_simulation_trace_cli(const std::vector<std::string>& args) {
+  SimTraceSpec spec = read_simulation_trace_file(args[0]);
+  for (std::size_t i = 1; i < args.size(); ++i) {
+    const bool valued = i + 1 < args.size();
+    if ((args[i] == "--jobs" || args[i] == "--threads") && valued) {
+      int v = 0;
+      try {
+        v = std::stoi(args[i + 1]);
+      } catch (const std::exception&) {
+        v = -1;
+      }
+      if (v < (args[i] == "--jobs" ? 1 : 0)) throw UsageError(fmt::format("{}: '{}' is not a valid count", args[i], args[i + 1]));
+      (args[i] == "--jobs" ? spec.jobs : spec.threads) = v;
+      ++i;
+    } else {
+      throw UsageError(fmt::format("unexpected argument '{}' after a trace file", args[i]));
+    }
+  }
+  SimTraceOptions o;
+  std::error_code ec;
+  o.granum_exe = fs::read_symlink("/proc/self/exe", ec);
+  o.progress = [](const std::string& line) { std::cerr << line << "\n"; };
+  const SimTraceResult r = run_simulation_trace(spec, o);
+  if (!campaign::mpi_primary()) return 0;  // every rank computed the same result; one writes it
+  nlohmann::json j = sim_trace_to_json(r);
+  j["trace_file"] = spec.file.string();
+  j["scenario"] = spec.scenario.string();
+  j["data"] = spec.data_as_written;
+  if (spec.json.has_parent_path()) fs::create_directories(spec.json.parent_path());
+  io::write_json(spec.json, j);
+  if (!spec.report.empty()) write_text(spec.report.string(), sim_trace_to_markdown(r, spec.title));
+  if (!spec.plot.empty()) write_text(spec.plot.string(), sim_residual_plot_svg(r));
+  std::cout << r.decision << "\n";
+  return 0;
+}
+
 int run_trace_cli(const std::vector<std::string>& args) {
   try {
     if (args.empty() || args[0] == "--help" || args[0] == "-h") {
       (args.empty() ? std::cerr : std::cout) << trace_usage();
       return args.empty() ? 2 : 0;
     }
+    if (args[0].rfind("--", 0) != 0 && is_simulation_trace_file(args[0])) return run_simulation_trace_cli(args);
     TraceSpec spec;
     if (args.size() == 1 && args[0].rfind("--", 0) != 0) spec = read_trace_file(args[0]);
     else spec = parse_cli(args);
@@ -153,6 +195,12 @@ int run_trace_cli(const std::vector<std::string>& args) {
   } catch (const io::CsvError& e) {
     std::cerr << e.what() << "\n";
     return 2;
+  } catch (const ConfigError& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  } catch (const SimulationError& e) {
+    std::cerr << "granum trace: error: " << e.what() << "\n";
+    return 3;
   } catch (const std::invalid_argument& e) {
     std::cerr << "granum trace: error: " << e.what() << "\n";
     return 2;

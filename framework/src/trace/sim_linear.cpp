@@ -1,0 +1,178 @@
+// The linearised model of the simulation-backed trace: weighted least squares on condition means, with the
+// variance of every residual made of the measurement's pure error AND the simulations' run-to-run noise (which
+// the fitted combination of run means carries), the lack-of-fit test against both, and the before/after errors.
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Dense>
+
+#include "granum/study/distributions.hpp"
+#include "trace/sim_internal.hpp"
+
+namespace granum::trace::sim {
+
+namespace {
+
+// Variance of (ybar_c - pred_c) at the start point: the measured mean's and the start point's run mean's.
+Eigen::VectorXd residual_variance(const Problem& p) {
+  Eigen::VectorXd v(p.ybar.size());
+  for (Eigen::Index c = 0; c < v.size(); ++c) v(c) = p.s2e / p.n(c) + p.s2m / p.R;
+  return v;
+}
+
+// Satterthwaite: degrees of freedom of s2e / n + s2m / R from those of its two estimates.
+double satterthwaite(const Problem& p) {
+  const double va = p.s2e / p.n.mean(), vb = p.s2m / p.R;
+  double denom = 0;
+  if (p.dfe > 0) denom += va * va / p.dfe;
+  if (p.dfm > 0) denom += vb * vb / p.dfm;
+  return denom > 0 ? (va + vb) * (va + vb) / denom : 0;
+}
+
+// The prediction at condition `left` from a fit without it. A column that is zero on every remaining condition
+// (an effect seen only where the left-out condition is) carries no information there: its coefficient stays at 0,
+// so the left-out condition is predicted as if the effect were off — the honest out-of-sample prediction.
+Eigen::VectorXd loo_prediction(const Problem& p, const Eigen::MatrixXd& D, const std::vector<bool>& use,
+                               Eigen::Index left) {
+  std::vector<Eigen::Index> keep;
+  for (Eigen::Index k = 0; k < D.cols(); ++k) {
+    double on_used = 0, all = 0;
+    for (Eigen::Index c = 0; c < D.rows(); ++c) {
+      all += D(c, k) * D(c, k);
+      if (use[static_cast<std::size_t>(c)]) on_used += D(c, k) * D(c, k);
+    }
+    if (on_used > 1e-20 * (all + 1e-300)) keep.push_back(k);
+  }
+  Eigen::MatrixXd Dk(D.rows(), static_cast<Eigen::Index>(keep.size()));
+  for (std::size_t i = 0; i < keep.size(); ++i) {
+    Dk.col(static_cast<Eigen::Index>(i)) = D.col(keep[i]);
+  }
+  const Fit f = fit(p, Dk, use);
+  return Eigen::VectorXd::Constant(1, f.ok ? f.pred(left) : NAN);
+}
+
+}  // namespace
+
+double wdot(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Eigen::VectorXd& w) {
+  return (a.array() * b.array() * w.array()).sum();
+}
+
+Eigen::VectorXd project_out(const Eigen::VectorXd& a, const Eigen::MatrixXd& J, const Eigen::VectorXd& w) {
+  if (J.cols() == 0) return a;
+  const Eigen::VectorXd sw = w.array().sqrt();
+  const Eigen::MatrixXd A = sw.asDiagonal() * J;
+  const Eigen::VectorXd coef = A.colPivHouseholderQr().solve(sw.asDiagonal() * a);
+  return a - J * coef;
+}
+
+Fit fit(const Problem& p, const Eigen::MatrixXd& D, const std::vector<bool>& use) {
+  Fit f;
+  const Eigen::Index C = p.ybar.size(), q = D.cols();
+  std::vector<Eigen::Index> rows;
+  for (Eigen::Index c = 0; c < C; ++c)
+    if (use[static_cast<std::size_t>(c)]) rows.push_back(c);
+  const Eigen::Index m = static_cast<Eigen::Index>(rows.size());
+  if (m < q) return f;
+  // Weights from the noise at the start point, the same for every model compared: letting a fit's own
+  // extrapolation inflate its prediction variance would reward extrapolating (a lower chi2 for a wilder secant).
+  const Eigen::VectorXd var = residual_variance(p);
+  Eigen::VectorXd beta = Eigen::VectorXd::Zero(q);
+  Eigen::MatrixXd A(m, q);
+  Eigen::VectorXd b(m);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const Eigen::Index c = rows[static_cast<std::size_t>(i)];
+    const double sw = 1 / std::sqrt(var(c));
+    A.row(i) = sw * D.row(c);
+    b(i) = sw * (p.ybar(c) - p.m0(c));
+  }
+  if (q > 0) {
+    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
+    qr.setThreshold(1e-10);
+    if (qr.rank() < q) return f;
+    beta = qr.solve(b);
+    f.cov = (A.transpose() * A).inverse();
+  } else {
+    f.cov = Eigen::MatrixXd(0, 0);
+  }
+  f.beta = beta;
+  f.se = f.cov.diagonal().cwiseSqrt();
+  f.pred = p.m0 + D * beta;
+  f.var = var;
+  f.chi2 = 0;
+  for (Eigen::Index c : rows) f.chi2 += (p.ybar(c) - f.pred(c)) * (p.ybar(c) - f.pred(c)) / var(c);
+  f.df2 = satterthwaite(p);
+  f.ok = true;
+  return f;
+}
+
+SimResidualTest residual_test(const Problem& p, const Fit& f, int q, double alpha, const std::string& basis) {
+  SimResidualTest r;
+  r.basis = basis;
+  r.df1 = static_cast<double>(p.ybar.size() - q);
+  r.df2 = f.df2;
+  r.chi2 = f.chi2;
+  if (p.dfe <= 0) {
+    r.message = "no replicated measurement: no pure error to test against";
+    return r;
+  }
+  if (r.df1 <= 0) {
+    r.message = "as many fitted parameters as measured conditions: no degrees of freedom for lack of fit";
+    return r;
+  }
+  r.testable = true;
+  r.f = r.chi2 / r.df1;
+  r.p_value = study::f_pvalue(r.f, r.df1, r.df2);
+  r.significant = r.p_value < alpha;
+  return r;
+}
+
+SimError linearised_error(const Problem& p, const Eigen::MatrixXd& D, const Fit& f) {
+  SimError e;
+  e.basis = "linearised";
+  const Eigen::Index C = p.ybar.size();
+  double ss = 0, ss_loo = 0;
+  for (Eigen::Index c = 0; c < C; ++c) {
+    for (double y : p.obs[static_cast<std::size_t>(c)]) ss += (y - f.pred(c)) * (y - f.pred(c));
+    e.max_abs = std::max(e.max_abs, std::abs(p.ybar(c) - f.pred(c)));
+    std::vector<bool> use(static_cast<std::size_t>(C), true);
+    use[static_cast<std::size_t>(c)] = false;
+    const Eigen::VectorXd pred = loo_prediction(p, D, use, c);
+    if (!std::isfinite(pred(0))) {
+      e.loo_estimable = false;
+      continue;
+    }
+    for (double y : p.obs[static_cast<std::size_t>(c)]) ss_loo += (y - pred(0)) * (y - pred(0));
+  }
+  e.rmse = std::sqrt(ss / p.nobs);
+  e.loo_rmse = e.loo_estimable ? std::sqrt(ss_loo / p.nobs) : NAN;
+  e.pure_error_sd = std::sqrt(p.s2e);
+  e.relative = e.pure_error_sd > 0 ? e.rmse / e.pure_error_sd : NAN;
+  return e;
+}
+
+SimError simulated_error(const Problem& p, const Eigen::VectorXd& sim, const SimError& linearised) {
+  SimError e;
+  e.basis = "simulated";
+  double ss = 0;
+  for (Eigen::Index c = 0; c < p.ybar.size(); ++c) {
+    for (double y : p.obs[static_cast<std::size_t>(c)]) ss += (y - sim(c)) * (y - sim(c));
+    e.max_abs = std::max(e.max_abs, std::abs(p.ybar(c) - sim(c)));
+  }
+  e.rmse = std::sqrt(ss / p.nobs);
+  e.loo_rmse = linearised.loo_rmse;  // a leave-one-out through runs would cost a calibration per condition
+  e.loo_estimable = linearised.loo_estimable;
+  e.pure_error_sd = std::sqrt(p.s2e);
+  e.relative = e.pure_error_sd > 0 ? e.rmse / e.pure_error_sd : NAN;
+  return e;
+}
+
+SimResidualTest simulated_residual_test(const Problem& p, const Eigen::VectorXd& sim, int q, double alpha) {
+  Fit f;
+  f.pred = sim;
+  f.var = residual_variance(p);
+  for (Eigen::Index c = 0; c < p.ybar.size(); ++c) f.chi2 += (p.ybar(c) - sim(c)) * (p.ybar(c) - sim(c)) / f.var(c);
+  f.df2 = satterthwaite(p);
+  return residual_test(p, f, q, alpha, "simulated");
+}
+
+}  // namespace granum::trace::sim

@@ -1,0 +1,109 @@
+#!/usr/bin/env bash
+# The simulation-backed trace on data with an undeclared effect (issue 6), through real runs of a tiny drum
+# (tests/data/trace_sim/drum.toml, about a second a run):
+#   "measured" data = the drum at grain-grain friction A = 0.5 with the y plate rougher than declared (grain-y
+#   static friction 0.45 instead of 0.2), 4 seeds per plate material (w, x, y, z): the seeds' scatter is the noise.
+#   positive:   the residual is flagged, y_friction ranks first and is added, 0.45 lies in its 95 % interval, the
+#               uncovered cover friction is refused as confounded with A, RMSE after <= 1.5 x the noise sd.
+#   confounded: y_friction vs y_rolling (both act only at the y plate): reported as not separable, nothing added.
+#   negative:   data from the declared model alone (A = 0.5, plates as declared): nothing significant, nothing added.
+# Then: the same trace again reuses every run and gives the same result; a bad trace file exits 2 at file:line.
+# GRANUM_TEST_REDUCED=1 (sanitizer pass): shorter runs, one seed per condition; only the pipeline is checked.
+set -euo pipefail
+granum="$1"; data="$2"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cp "$data"/drum.toml "$data"/positive.toml "$data"/confounded.toml "$data"/negative.toml "$work/"
+reduced="${GRANUM_TEST_REDUCED:-0}"
+seeds="101 102 103 104"
+if [ "$reduced" = "1" ]; then
+  seeds="101 102"
+  for f in positive confounded negative; do
+    sed -i 's/^replicates = 2$/replicates = 1\nset = ["simulation.duration=1.2", "observers.aor.samples=5"]/' "$work/$f.toml"
+  done
+fi
+
+# measured.csv at A = 0.5 and the given grain-y friction.
+measure() {
+  local out="$1" yf="$2"
+  mkdir -p "$work/data"
+  echo "material,rpm,seed,aor_deg" > "$out.tmp"
+  for m in w x y z; do
+    for s in $seeds; do
+      local dir="$work/data/$m.$yf.$s"
+      local extra=()
+      [ "$reduced" = "1" ] && extra=(--set simulation.duration=1.2 --set observers.aor.samples=5)
+      "$granum" run "$work/drum.toml" --output "$dir" --force --threads 1 --set "walls.drum.base_material=\"$m\"" \
+        --set 'interactions."grain-grain".static_friction=0.5' --set "interactions.\"grain-y\".static_friction=$yf" \
+        --set "simulation.seed=$s" "${extra[@]}" > "$dir.log" 2>&1 || { cat "$dir.log"; exit 1; }
+      python3 -c "import json,sys; print('$m,15,$s,%.6f' % json.load(open('$dir/results.json'))['results']['aor.aor_mean_deg'])" >> "$out.tmp"
+    done
+  done
+  mv "$out.tmp" "$out"
+}
+measure "$work/measured_hidden.csv" 0.45
+measure "$work/measured_declared.csv" 0.2
+
+for t in positive confounded negative; do
+  "$granum" trace "$work/$t.toml" --jobs 2 --threads 1 > "$work/$t.txt" 2> "$work/$t.err" || { cat "$work/$t.err"; exit 1; }
+  test -s "$work/out/$t.json" && test -s "$work/out/$t.md" && test -s "$work/out/$t.svg"
+done
+
+python3 - "$work/out" "$reduced" <<'PY'
+import json, sys
+out, reduced = sys.argv[1], sys.argv[2] == "1"
+pos, conf, neg = (json.load(open(f"{out}/{n}.json")) for n in ("positive", "confounded", "negative"))
+for j in (pos, conf, neg):
+    for k in ("residual", "ranking", "added", "error_before", "error_after", "per_condition", "noise"):
+        assert k in j, k
+    assert j["residual"]["basis"] == "simulated" and j["error_after"]["basis"] == "simulated"
+if reduced:
+    print("reduced: the three traces ran and wrote their reports")
+    sys.exit(0)
+# Positive control.
+assert pos["residual"]["significant"], pos["residual"]
+assert pos["ranking"][0]["name"] == "y_friction", [r["name"] for r in pos["ranking"]]
+assert pos["added"] == "y_friction", pos["decision"]
+lo, hi = pos["added_strength"]["ci"]
+assert lo <= 0.45 <= hi, (lo, hi)
+cover = next(r for r in pos["ranking"] if r["name"] == "cover_friction")
+assert cover["status"].startswith("confounded with declared parameter A"), cover["status"]
+sd = pos["noise"]["pure_error_sd"]
+assert pos["error_after"]["rmse"] <= 1.5 * sd, (pos["error_after"]["rmse"], sd)
+assert pos["error_after"]["rmse"] < pos["error_before"]["rmse"]
+assert pos["confirmed"]
+assert not pos["residual_after"]["significant"], pos["residual_after"]
+assert abs(pos["calibration"]["after"]["A"] - 0.5) < 0.1, pos["calibration"]
+# Confounded control: reported as not separable, nothing attributed.
+pairs = {(p["a"], p["b"]) for p in conf["not_separable"]}
+assert ("y_friction", "y_rolling") in pairs or ("y_rolling", "y_friction") in pairs, conf["not_separable"]
+assert conf["added"] is None, conf["decision"]
+assert "cannot be told apart" in conf["decision"], conf["decision"]
+# Negative control.
+assert not neg["residual"]["significant"] or neg["added"] is None, neg["decision"]
+assert neg["added"] is None, neg["decision"]
+print(f"positive: y_friction {pos['added_strength']['value']:.3f} [{lo:.3f}, {hi:.3f}] (truth 0.45), RMSE "
+      f"{pos['error_before']['rmse']:.2f} -> {pos['error_after']['rmse']:.2f} (noise sd {sd:.2f}); "
+      f"confounded: {conf['decision'][:60]}...; negative: p = {neg['residual']['p_value']:.3f}")
+PY
+
+# Run again: every run is reused and the result is the same.
+cp "$work/out/positive.json" "$work/positive.first.json"
+"$granum" trace "$work/positive.toml" --jobs 2 --threads 1 > /dev/null 2>&1
+python3 - "$work/positive.first.json" "$work/out/positive.json" <<'PY'
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+assert b["runs"]["run_now"] == 0, b["runs"]
+for k in ("residual", "ranking", "added", "error_before", "error_after", "per_condition", "calibration"):
+    assert a[k] == b[k], k
+PY
+
+# Bad input: exit 2 with the position of the mistake.
+sed 's/^probe = 0.45$/probe = "high"/' "$work/positive.toml" > "$work/bad.toml"
+set +e
+"$granum" trace "$work/bad.toml" > "$work/bad.txt" 2>&1
+rc=$?
+set -e
+[ "$rc" -eq 2 ] || { echo "bad trace file: exit $rc, expected 2"; cat "$work/bad.txt"; exit 1; }
+grep -q "bad.toml:[0-9]*:[0-9]*: error: candidates.probe: expected a number" "$work/bad.txt" || { cat "$work/bad.txt"; exit 1; }
+echo "simulation-backed trace: positive, confounded and negative controls pass; re-run reuses every run"
