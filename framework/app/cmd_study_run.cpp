@@ -22,7 +22,8 @@ namespace fs = std::filesystem;
 namespace {
 
 int study_run(Args& a) {
-  std::string file, output;
+  std::string file, output, scenario;
+  std::vector<std::string> sets;
   campaign::CampaignOptions opt;
   bool drop_failed = false;
   while (!a.done()) {
@@ -43,6 +44,10 @@ int study_run(Args& a) {
       opt.jobs = std::stoi(value());
     } else if (s == "--threads") {
       opt.threads_per_run = std::stoi(value());
+    } else if (s == "--scenario") {
+      scenario = value();  // another base scenario, e.g. the demo profile of the same drum
+    } else if (s == "--set") {
+      sets.push_back(value());  // applied to every point, after the study's own `set` list
     } else if (!s.empty() && s[0] == '-') {
       fmt::print(stderr, "granum study run: unknown option '{}'\n", s);
       return kBadInput;
@@ -53,10 +58,12 @@ int study_run(Args& a) {
   if (file.empty()) {
     fmt::print(stderr,
                "usage: granum study run STUDY.toml [--output DIR] [--resume] [--force] [--jobs N] [--threads N] "
-               "[--drop-failed]\n");
+               "[--drop-failed] [--scenario FILE] [--set key=value]...\n");
     return kBadInput;
   }
-  const auto spec = campaign::load_study(file);
+  auto spec = campaign::load_study(file);
+  if (!scenario.empty()) spec.scenario = fs::absolute(scenario);
+  spec.sets.insert(spec.sets.end(), sets.begin(), sets.end());
   opt.output = output.empty() ? fs::path("granum_study_" + fs::path(file).stem().string()) : fs::path(output);
   std::error_code ec;
   opt.granum_exe = fs::read_symlink("/proc/self/exe", ec);

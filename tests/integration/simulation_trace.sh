@@ -23,19 +23,27 @@ if [ "$reduced" = "1" ]; then
   done
 fi
 
-# measured.csv at A = 0.5 and the given grain-y friction.
+# measured.csv at A = 0.5 and the given grain-y friction (two runs at a time; rows in a fixed order).
 measure() {
-  local out="$1" yf="$2"
+  local out="$1" yf="$2" m s
   mkdir -p "$work/data"
+  local extra=()
+  [ "$reduced" = "1" ] && extra=(--set simulation.duration=1.2 --set observers.aor.samples=5)
+  for m in w x y z; do
+    for s in $seeds; do
+      local dir="$work/data/$m.$yf.$s"
+      "$granum" run "$work/drum.toml" --output "$dir" --force --threads 1 --set "walls.drum.base_material=\"$m\"" \
+        --set 'interactions."grain-grain".static_friction=0.5' --set "interactions.\"grain-y\".static_friction=$yf" \
+        --set "simulation.seed=$s" "${extra[@]}" > "$dir.log" 2>&1 &
+      if [ "$(jobs -rp | wc -l)" -ge 2 ]; then wait -n || true; fi
+    done
+  done
+  wait || true
   echo "material,rpm,seed,aor_deg" > "$out.tmp"
   for m in w x y z; do
     for s in $seeds; do
       local dir="$work/data/$m.$yf.$s"
-      local extra=()
-      [ "$reduced" = "1" ] && extra=(--set simulation.duration=1.2 --set observers.aor.samples=5)
-      "$granum" run "$work/drum.toml" --output "$dir" --force --threads 1 --set "walls.drum.base_material=\"$m\"" \
-        --set 'interactions."grain-grain".static_friction=0.5' --set "interactions.\"grain-y\".static_friction=$yf" \
-        --set "simulation.seed=$s" "${extra[@]}" > "$dir.log" 2>&1 || { cat "$dir.log"; exit 1; }
+      test -s "$dir/results.json" || { cat "$dir.log"; exit 1; }
       python3 -c "import json,sys; print('$m,15,$s,%.6f' % json.load(open('$dir/results.json'))['results']['aor.aor_mean_deg'])" >> "$out.tmp"
     done
   done

@@ -28,7 +28,16 @@ std::string csv_escape(const std::string& s) {
 
 // --- the campaign's plan: points in run order, each a farm request ---
 
-double actual_value(const Factor& f, double coded) { return 0.5 * (f.low + f.high) + coded * 0.5 * (f.high - f.low); }
+// Rounded to 1e-12 of the factor's range: the paper's axial level 0.30 - 2 x 0.15 must be 0, not -5.6e-17 (which
+// a parameter declared >= 0 rightly refuses).
+double actual_value(const Factor& f, double coded) {
+  const double v = 0.5 * (f.low + f.high) + coded * 0.5 * (f.high - f.low);
+  const double range = std::abs(f.high - f.low);
+  if (!(range > 0)) return v;
+  // A power of ten is exact in a double up to 1e22, and an integer divided by it is correctly rounded.
+  const double scale = std::pow(10.0, std::min(22.0, std::floor(12.0 - std::log10(range))));
+  return std::round(v * scale) / scale + 0.0;  // + 0.0: a level of -0 is written as 0
+}
 
 void check_folder(const StudySpec& spec, const CampaignOptions& opt) {
   std::error_code ec;
@@ -86,7 +95,11 @@ RunRequest point_request(const StudySpec& spec, const PointResult& p) {
   r.sets = spec.sets;
   for (std::size_t k = 0; k < spec.factors.size(); ++k)
     r.sets.push_back(fmt::format("{}={:.17g}", spec.factors[k].key, p.factors[k]));
-  r.sets.push_back(fmt::format("simulation.seed={}", spec.seed + p.replicate - 1));
+  // Every run its own seed: the design's repeated centre points (and replicates) are then independent runs whose
+  // scatter is the pure error. With one seed for all, the five centre runs of a CCD are bit-for-bit identical
+  // (the engine is deterministic) and the pure error is exactly zero.
+  r.sets.push_back(fmt::format("simulation.seed={}", spec.seed + static_cast<long long>(p.point - 1) * spec.replicates +
+                                                        p.replicate - 1));
   return r;
 }
 

@@ -193,6 +193,86 @@ std::vector<SimPair> collinear_pairs(const SimTraceSpec& spec, const Problem& p,
   return out;
 }
 
+// Step 4: which candidate, if any, is added (sets res.decision, and res.added with its strength when one is).
+void decide(const SimTraceSpec& spec, const std::vector<SimCandidateResult>& cand, SimTraceResult& res) {
+  const std::size_t K = cand.size();
+  auto eligible = [&](const SimCandidateResult& r) {
+    return r.evaluated && r.status == "ok" && r.p_holm < spec.alpha && r.delta_bic < 0;
+  };
+  std::optional<std::size_t> best;
+  for (std::size_t j = 0; j < K; ++j)
+    if (eligible(cand[j]) && (!best || cand[j].delta_bic < cand[*best].delta_bic)) best = j;
+
+  const auto& lof = res.residual_before_linearised;
+  if (!lof.testable) {
+    res.decision = "Residual not testable (" + lof.message + "): nothing added.";
+  } else if (!lof.significant) {
+    res.decision = fmt::format("The residual is within measurement and simulation noise (lack of fit F = {:.3g}, "
+                               "p = {:.3g}): nothing added.", lof.f, lof.p_value);
+  } else if (!best) {
+    res.decision = fmt::format("Significant residual (p = {:.3g}) but no candidate explains it (none significant "
+                               "after Holm with a lower BIC and not confounded): nothing added.", lof.p_value);
+  } else {
+    const auto& b = cand[*best];
+    // A rival these conditions cannot tell apart, and which explains the residual as well (eligible too): their
+    // BIC difference is noise, not evidence, so neither is attributed.
+    std::string rival;
+    for (const auto& pr : res.not_separable) {
+      const std::string other = pr.a == b.name ? pr.b : (pr.b == b.name ? pr.a : "");
+      if (other.empty()) continue;
+      for (const auto& r : cand)
+        if (r.name == other && eligible(r)) rival = other + " (" + pr.advice + ")";
+    }
+    if (!rival.empty()) {
+      res.decision = fmt::format("Significant residual (p = {:.3g}); {} fits it but cannot be told apart from {}. "
+                                 "Nothing added.", lof.p_value, b.name, rival);
+    } else if (!b.loo_estimable || !res.error_before_linearised.loo_estimable ||
+               !(b.loo_rmse < res.error_before_linearised.loo_rmse)) {
+      res.decision = fmt::format("Significant residual (p = {:.3g}); {} fits it in sample but does not lower the "
+                                 "leave-one-condition-out error ({:.4g} vs {:.4g}): nothing added.",
+                                 lof.p_value, b.name, b.loo_rmse, res.error_before_linearised.loo_rmse);
+    } else {
+      res.added = b.name;
+      res.added_strength = b.strength;
+      res.added_ci_low = b.ci_low;
+      res.added_ci_high = b.ci_high;
+      res.theta_after = b.parameters;
+    }
+  }
+}
+
+// Step 5: the calibrated scenario run again before, and after with the added effect (clamped to the ranges).
+void confirm_by_runs(const SimTraceSpec& spec, Runner& runner, const Setup& setup, const Problem& p,
+                     std::size_t added_j, SimTraceResult& res) {
+  const std::size_t P = spec.parameters.size();
+  const Eigen::Index C = setup.measured, Call = static_cast<Eigen::Index>(setup.values.size());
+  std::vector<double> tb = res.theta_before, ta = res.theta_after;
+  for (std::size_t k = 0; k < P; ++k) {
+    const auto& prm = spec.parameters[k];
+    if (tb[k] < prm.low || tb[k] > prm.high)
+      res.notes.push_back(fmt::format("calibrated {} = {:.4g} lies outside its range [{:g}, {:g}]; the "
+                                      "confirmation runs use the nearest bound", prm.name, tb[k], prm.low, prm.high));
+    tb[k] = clamp(tb[k], prm.low, prm.high);
+    ta[k] = clamp(ta[k], prm.low, prm.high);
+  }
+  std::vector<RunVariant> confirm{{"calibrated", parameter_sets(spec, tb)}};
+  if (res.added) {
+    const auto& c = spec.candidates[added_j];
+    confirm.push_back(candidate_variant(spec, ta, c, clamp(res.added_strength, c.low, c.high), "calibrated + " + c.name));
+  }
+  const Eigen::MatrixXd S = runner.means(setup.sets, confirm, nullptr);
+  for (Eigen::Index c = 0; c < Call; ++c) {
+    res.conditions[static_cast<std::size_t>(c)].sim_before = S(c, 0);
+    res.conditions[static_cast<std::size_t>(c)].sim_after = res.added ? S(c, 1) : S(c, 0);
+  }
+  res.error_before = simulated_error(p, S.col(0).head(C), res.error_before_linearised);
+  res.residual_before = simulated_residual_test(p, S.col(0).head(C), static_cast<int>(P), spec.alpha);
+  const Eigen::Index last = S.cols() - 1;
+  res.error_after = simulated_error(p, S.col(last).head(C), res.error_after_linearised);
+  res.residual_after = simulated_residual_test(p, S.col(last).head(C), static_cast<int>(P) + (res.added ? 1 : 0), spec.alpha);
+  res.confirmed = !res.added || res.error_after.rmse < res.error_before.rmse;
+}
+
 }  // namespace
 
 SimTraceResult run_simulation_trace(const SimTraceSpec& spec, const SimTraceOptions& options) {
@@ -296,50 +376,8 @@ SimTraceResult run_simulation_trace(const SimTraceSpec& spec, const SimTraceOpti
   }
   res.not_separable = collinear_pairs(spec, p, J, G_all, cand, setup);
 
-  // 4. Decide.
-  auto eligible = [&](const SimCandidateResult& r) {
-    return r.evaluated && r.status == "ok" && r.p_holm < spec.alpha && r.delta_bic < 0;
-  };
-  std::optional<std::size_t> best;
-  for (std::size_t j = 0; j < K; ++j)
-    if (eligible(cand[j]) && (!best || cand[j].delta_bic < cand[*best].delta_bic)) best = j;
+  decide(spec, cand, res);
 
-  const auto& lof = res.residual_before_linearised;
-  if (!lof.testable) {
-    res.decision = "Residual not testable (" + lof.message + "): nothing added.";
-  } else if (!lof.significant) {
-    res.decision = fmt::format("The residual is within measurement and simulation noise (lack of fit F = {:.3g}, "
-                               "p = {:.3g}): nothing added.", lof.f, lof.p_value);
-  } else if (!best) {
-    res.decision = fmt::format("Significant residual (p = {:.3g}) but no candidate explains it (none significant "
-                               "after Holm with a lower BIC and not confounded): nothing added.", lof.p_value);
-  } else {
-    const auto& b = cand[*best];
-    // A rival these conditions cannot tell apart, and which explains the residual as well (eligible too): their
-    // BIC difference is noise, not evidence, so neither is attributed.
-    std::string rival;
-    for (const auto& pr : res.not_separable) {
-      const std::string other = pr.a == b.name ? pr.b : (pr.b == b.name ? pr.a : "");
-      if (other.empty()) continue;
-      for (const auto& r : cand)
-        if (r.name == other && eligible(r)) rival = other + " (" + pr.advice + ")";
-    }
-    if (!rival.empty()) {
-      res.decision = fmt::format("Significant residual (p = {:.3g}); {} fits it but cannot be told apart from {}. "
-                                 "Nothing added.", lof.p_value, b.name, rival);
-    } else if (!b.loo_estimable || !res.error_before_linearised.loo_estimable ||
-               !(b.loo_rmse < res.error_before_linearised.loo_rmse)) {
-      res.decision = fmt::format("Significant residual (p = {:.3g}); {} fits it in sample but does not lower the "
-                                 "leave-one-condition-out error ({:.4g} vs {:.4g}): nothing added.",
-                                 lof.p_value, b.name, b.loo_rmse, res.error_before_linearised.loo_rmse);
-    } else {
-      res.added = b.name;
-      res.added_strength = b.strength;
-      res.added_ci_low = b.ci_low;
-      res.added_ci_high = b.ci_high;
-      res.theta_after = b.parameters;
-    }
-  }
   // The ranking: evaluated by BIC, then the rest.
   std::stable_sort(cand.begin(), cand.end(), [](const auto& a, const auto& b) {
     if (a.evaluated != b.evaluated) return a.evaluated;
@@ -365,7 +403,8 @@ SimTraceResult run_simulation_trace(const SimTraceSpec& spec, const SimTraceOpti
       res.conditions[static_cast<std::size_t>(cc)].pred_after = M(cc, 0) + row.dot(after.beta);
     }
     res.decision = fmt::format("Significant residual (p = {:.3g}); added {} at strength {:.4g} (95 % [{:.4g}, {:.4g}]).",
-                               lof.p_value, c.name, res.added_strength, res.added_ci_low, res.added_ci_high);
+                               res.residual_before_linearised.p_value, c.name, res.added_strength, res.added_ci_low,
+                               res.added_ci_high);
   } else {
     res.error_after_linearised = res.error_before_linearised;
     res.theta_after = res.theta_before;
@@ -375,34 +414,7 @@ SimTraceResult run_simulation_trace(const SimTraceSpec& spec, const SimTraceOpti
   res.residual_before = res.residual_before_linearised;
   res.residual_after = res.residual_before_linearised;
 
-  // 5. Confirm by simulation: the calibrated scenario before, and after with the added effect.
-  if (spec.confirm) {
-    std::vector<double> tb = res.theta_before, ta = res.theta_after;
-    for (std::size_t k = 0; k < P; ++k) {
-      const auto& prm = spec.parameters[k];
-      if (tb[k] < prm.low || tb[k] > prm.high)
-        res.notes.push_back(fmt::format("calibrated {} = {:.4g} lies outside its range [{:g}, {:g}]; the "
-                                        "confirmation runs use the nearest bound", prm.name, tb[k], prm.low, prm.high));
-      tb[k] = clamp(tb[k], prm.low, prm.high);
-      ta[k] = clamp(ta[k], prm.low, prm.high);
-    }
-    std::vector<RunVariant> confirm{{"calibrated", parameter_sets(spec, tb)}};
-    if (res.added) {
-      const auto& c = spec.candidates[added_j];
-      confirm.push_back(candidate_variant(spec, ta, c, clamp(res.added_strength, c.low, c.high), "calibrated + " + c.name));
-    }
-    const Eigen::MatrixXd S = runner.means(setup.sets, confirm, nullptr);
-    for (Eigen::Index c = 0; c < Call; ++c) {
-      res.conditions[static_cast<std::size_t>(c)].sim_before = S(c, 0);
-      res.conditions[static_cast<std::size_t>(c)].sim_after = res.added ? S(c, 1) : S(c, 0);
-    }
-    res.error_before = simulated_error(p, S.col(0).head(C), res.error_before_linearised);
-    res.residual_before = simulated_residual_test(p, S.col(0).head(C), static_cast<int>(P), spec.alpha);
-    const Eigen::Index last = S.cols() - 1;
-    res.error_after = simulated_error(p, S.col(last).head(C), res.error_after_linearised);
-    res.residual_after = simulated_residual_test(p, S.col(last).head(C), static_cast<int>(P) + (res.added ? 1 : 0), spec.alpha);
-    res.confirmed = !res.added || res.error_after.rmse < res.error_before.rmse;
-  }
+  if (spec.confirm) confirm_by_runs(spec, runner, setup, p, added_j, res);
   res.runs_total = runner.total();
   res.runs_now = runner.now();
   res.runs_reused = runner.reused();

@@ -3,7 +3,8 @@
 // with the values at coded -1/+1), the design, the responses (observer results) and the goals.
 //
 //   scenario = "../wheat_drum/demo_vertical.toml"
-//   replicates = 1            # seeds per design point (seed, seed+1, …): replicates give pure error
+//   replicates = 1            # runs per design point; every run has its own seed (seed + (point-1) x replicates
+//                             # + replicate - 1), so repeated centre points and replicates give pure error
 //   jobs = 1                  # concurrent runs
 //   [design]  type = "ccd"    # ccd | full_factorial | fractional_factorial | box_behnken | lhs
 //             alpha = 2.0     # ccd: number, "rotatable" or "face"; center_points = 5
