@@ -30,19 +30,28 @@ struct Problem {
   std::vector<std::vector<double>> obs;
 };
 
+// The columns of a linearised model with the range of each coefficient (in the column's units: a parameter's
+// low/high minus its start, a candidate's low/high minus its off value).
+struct Columns {
+  Eigen::MatrixXd D;
+  Eigen::VectorXd lo, hi;
+};
+
 struct Fit {
   bool ok = false;
+  std::vector<bool> at_bound;           // coefficients fixed at a bound of their range
   Eigen::VectorXd beta, se, pred, var;  // var: variance of (ybar - pred) per condition
   Eigen::MatrixXd cov;
   double chi2 = 0, df2 = 0;             // df2: Satterthwaite degrees of freedom of the variance estimate
 };
 
-// Weighted least squares of ybar - m0 on D rows where use[c].
-Fit fit(const Problem& p, const Eigen::MatrixXd& D, const std::vector<bool>& use);
+// Weighted least squares of ybar - m0 on the columns, over the conditions where use[c], each coefficient kept in
+// its range (a coefficient at a bound has se 0 and at_bound set).
+Fit fit(const Problem& p, const Columns& X, const std::vector<bool>& use);
 // Lack of fit of a fit with q columns against measurement + simulation noise.
 SimResidualTest residual_test(const Problem& p, const Fit& f, int q, double alpha, const std::string& basis);
 // In-sample and leave-one-condition-out errors of a linearised model.
-SimError linearised_error(const Problem& p, const Eigen::MatrixXd& D, const Fit& f);
+SimError linearised_error(const Problem& p, const Columns& X, const Fit& f);
 // Errors of simulated predictions (the confirmation runs), LOO taken from the linearised model.
 SimError simulated_error(const Problem& p, const Eigen::VectorXd& sim, const SimError& linearised);
 // The residual test of simulated predictions (q parameters were fitted to the same data).

@@ -32,8 +32,8 @@ double satterthwaite(const Problem& p) {
 // The prediction at condition `left` from a fit without it. A column that is zero on every remaining condition
 // (an effect seen only where the left-out condition is) carries no information there: its coefficient stays at 0,
 // so the left-out condition is predicted as if the effect were off — the honest out-of-sample prediction.
-Eigen::VectorXd loo_prediction(const Problem& p, const Eigen::MatrixXd& D, const std::vector<bool>& use,
-                               Eigen::Index left) {
+Eigen::VectorXd loo_prediction(const Problem& p, const Columns& X, const std::vector<bool>& use, Eigen::Index left) {
+  const Eigen::MatrixXd& D = X.D;
   std::vector<Eigen::Index> keep;
   for (Eigen::Index k = 0; k < D.cols(); ++k) {
     double on_used = 0, all = 0;
@@ -43,11 +43,14 @@ Eigen::VectorXd loo_prediction(const Problem& p, const Eigen::MatrixXd& D, const
     }
     if (on_used > 1e-20 * (all + 1e-300)) keep.push_back(k);
   }
-  Eigen::MatrixXd Dk(D.rows(), static_cast<Eigen::Index>(keep.size()));
+  Columns Xk{Eigen::MatrixXd(D.rows(), static_cast<Eigen::Index>(keep.size())),
+             Eigen::VectorXd(static_cast<Eigen::Index>(keep.size())), Eigen::VectorXd(static_cast<Eigen::Index>(keep.size()))};
   for (std::size_t i = 0; i < keep.size(); ++i) {
-    Dk.col(static_cast<Eigen::Index>(i)) = D.col(keep[i]);
+    Xk.D.col(static_cast<Eigen::Index>(i)) = D.col(keep[i]);
+    Xk.lo(static_cast<Eigen::Index>(i)) = X.lo(keep[i]);
+    Xk.hi(static_cast<Eigen::Index>(i)) = X.hi(keep[i]);
   }
-  const Fit f = fit(p, Dk, use);
+  const Fit f = fit(p, Xk, use);
   return Eigen::VectorXd::Constant(1, f.ok ? f.pred(left) : NAN);
 }
 
@@ -65,8 +68,9 @@ Eigen::VectorXd project_out(const Eigen::VectorXd& a, const Eigen::MatrixXd& J, 
   return a - J * coef;
 }
 
-Fit fit(const Problem& p, const Eigen::MatrixXd& D, const std::vector<bool>& use) {
+Fit fit(const Problem& p, const Columns& X, const std::vector<bool>& use) {
   Fit f;
+  const Eigen::MatrixXd& D = X.D;
   const Eigen::Index C = p.ybar.size(), q = D.cols();
   std::vector<Eigen::Index> rows;
   for (Eigen::Index c = 0; c < C; ++c)
@@ -76,7 +80,6 @@ Fit fit(const Problem& p, const Eigen::MatrixXd& D, const std::vector<bool>& use
   // Weights from the noise at the start point, the same for every model compared: letting a fit's own
   // extrapolation inflate its prediction variance would reward extrapolating (a lower chi2 for a wilder secant).
   const Eigen::VectorXd var = residual_variance(p);
-  Eigen::VectorXd beta = Eigen::VectorXd::Zero(q);
   Eigen::MatrixXd A(m, q);
   Eigen::VectorXd b(m);
   for (Eigen::Index i = 0; i < m; ++i) {
@@ -85,14 +88,44 @@ Fit fit(const Problem& p, const Eigen::MatrixXd& D, const std::vector<bool>& use
     A.row(i) = sw * D.row(c);
     b(i) = sw * (p.ybar(c) - p.m0(c));
   }
+  Eigen::VectorXd beta = Eigen::VectorXd::Zero(q);
+  f.at_bound.assign(static_cast<std::size_t>(q), false);
+  f.cov = Eigen::MatrixXd::Zero(q, q);
   if (q > 0) {
     Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
     qr.setThreshold(1e-10);
     if (qr.rank() < q) return f;
-    beta = qr.solve(b);
-    f.cov = (A.transpose() * A).inverse();
-  } else {
-    f.cov = Eigen::MatrixXd(0, 0);
+    // Bounded least squares by an active set: a coefficient that leaves its range is fixed at the bound it
+    // crossed (the worst first) and the others refitted, so the calibration stays where the parameters are
+    // physical and where the finite differences were taken.
+    for (Eigen::Index pass = 0; pass <= q; ++pass) {
+      std::vector<Eigen::Index> free;
+      Eigen::VectorXd rhs = b;
+      for (Eigen::Index k = 0; k < q; ++k) {
+        if (f.at_bound[static_cast<std::size_t>(k)]) rhs -= A.col(k) * beta(k);
+        else free.push_back(k);
+      }
+      Eigen::MatrixXd Af(m, static_cast<Eigen::Index>(free.size()));
+      for (std::size_t i = 0; i < free.size(); ++i) Af.col(static_cast<Eigen::Index>(i)) = A.col(free[i]);
+      const Eigen::VectorXd bf = free.empty() ? Eigen::VectorXd() : Eigen::VectorXd(Af.colPivHouseholderQr().solve(rhs));
+      double worst = 0;
+      Eigen::Index wk = -1;
+      for (std::size_t i = 0; i < free.size(); ++i) {
+        const Eigen::Index k = free[i];
+        beta(k) = bf(static_cast<Eigen::Index>(i));
+        const double over = std::max(beta(k) - X.hi(k), X.lo(k) - beta(k)) / (X.hi(k) - X.lo(k) + 1e-300);
+        if (over > worst) worst = over, wk = k;
+      }
+      if (wk < 0) {
+        const Eigen::MatrixXd cf = free.empty() ? Eigen::MatrixXd() : Eigen::MatrixXd((Af.transpose() * Af).inverse());
+        for (std::size_t i = 0; i < free.size(); ++i)
+          for (std::size_t j = 0; j < free.size(); ++j)
+            f.cov(free[i], free[j]) = cf(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+        break;
+      }
+      beta(wk) = std::min(X.hi(wk), std::max(X.lo(wk), beta(wk)));
+      f.at_bound[static_cast<std::size_t>(wk)] = true;
+    }
   }
   f.beta = beta;
   f.se = f.cov.diagonal().cwiseSqrt();
@@ -126,7 +159,7 @@ SimResidualTest residual_test(const Problem& p, const Fit& f, int q, double alph
   return r;
 }
 
-SimError linearised_error(const Problem& p, const Eigen::MatrixXd& D, const Fit& f) {
+SimError linearised_error(const Problem& p, const Columns& X, const Fit& f) {
   SimError e;
   e.basis = "linearised";
   const Eigen::Index C = p.ybar.size();
@@ -136,7 +169,7 @@ SimError linearised_error(const Problem& p, const Eigen::MatrixXd& D, const Fit&
     e.max_abs = std::max(e.max_abs, std::abs(p.ybar(c) - f.pred(c)));
     std::vector<bool> use(static_cast<std::size_t>(C), true);
     use[static_cast<std::size_t>(c)] = false;
-    const Eigen::VectorXd pred = loo_prediction(p, D, use, c);
+    const Eigen::VectorXd pred = loo_prediction(p, X, use, c);
     if (!std::isfinite(pred(0))) {
       e.loo_estimable = false;
       continue;

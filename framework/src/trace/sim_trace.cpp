@@ -93,8 +93,19 @@ double wcos(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Eigen::Vec
 double clamp(double v, double lo, double hi) { return std::min(hi, std::max(lo, v)); }
 
 // Evaluates one candidate against the declared fit (everything but the ranking and Holm).
-SimCandidateResult evaluate(const SimTraceSpec& spec, std::size_t j, const Problem& p, const Eigen::MatrixXd& J,
+// The declared columns plus candidate j's signature, with their ranges.
+Columns with_candidate(const Columns& declared, const Eigen::VectorXd& g, const SimCandidate& c) {
+  const Eigen::Index P = declared.D.cols();
+  Columns X{Eigen::MatrixXd(declared.D.rows(), P + 1), Eigen::VectorXd(P + 1), Eigen::VectorXd(P + 1)};
+  X.D << declared.D, g;
+  X.lo << declared.lo, c.low - c.off;
+  X.hi << declared.hi, c.high - c.off;
+  return X;
+}
+
+SimCandidateResult evaluate(const SimTraceSpec& spec, std::size_t j, const Problem& p, const Columns& Jx,
                             const Eigen::VectorXd& g, const Fit& declared) {
+  const Eigen::MatrixXd& J = Jx.D;
   const auto& c = spec.candidates[j];
   SimCandidateResult r;
   r.name = c.name;
@@ -116,15 +127,14 @@ SimCandidateResult evaluate(const SimTraceSpec& spec, std::size_t j, const Probl
     }
   }
   r.match = wcos(gt, p.ybar - declared.pred, w);
-  Eigen::MatrixXd D(J.rows(), J.cols() + 1);
-  D << J, g;
-  const Fit f = fit(p, D, std::vector<bool>(static_cast<std::size_t>(p.ybar.size()), true));
+  const Columns X = with_candidate(Jx, g, c);
+  const Fit f = fit(p, X, std::vector<bool>(static_cast<std::size_t>(p.ybar.size()), true));
   if (!f.ok) {
     r.status = "not estimable with the declared parameters on these conditions";
     return r;
   }
   r.evaluated = true;
-  const Eigen::Index q = D.cols() - 1;
+  const Eigen::Index q = X.D.cols() - 1;
   r.strength = c.off + f.beta(q);
   r.strength_se = f.se(q);
   const double tc = study::t_critical_two_sided(1 - 0.95, std::max(1.0, f.df2));
@@ -135,13 +145,14 @@ SimCandidateResult evaluate(const SimTraceSpec& spec, std::size_t j, const Probl
   r.p_value = study::f_pvalue(r.f, 1, std::max(1.0, f.df2));
   r.delta_aic = -dchi2 + 2;
   r.delta_bic = -dchi2 + std::log(static_cast<double>(p.nobs));
-  const SimError e = linearised_error(p, D, f);
+  const SimError e = linearised_error(p, X, f);
   r.loo_rmse = e.loo_rmse;
   r.loo_estimable = e.loo_estimable;
   for (Eigen::Index k = 0; k < J.cols(); ++k)
     r.parameters.push_back(spec.parameters[static_cast<std::size_t>(k)].start + f.beta(k));
-  if (r.strength < c.low || r.strength > c.high)
-    r.status = fmt::format("estimate {:.4g} outside the candidate's physical range [{:g}, {:g}]", r.strength, c.low, c.high);
+  if (f.at_bound[static_cast<std::size_t>(q)])
+    r.status = fmt::format("the fit wants the strength beyond its physical range [{:g}, {:g}]: held at {:.4g}", c.low,
+                           c.high, r.strength);
   else if (r.vif >= spec.vif_limit) r.status = fmt::format("confounded with declared parameter {} (VIF {:.3g})", r.closest_parameter, r.vif);
   return r;
 }
@@ -322,10 +333,15 @@ SimTraceResult run_simulation_trace(const SimTraceSpec& spec, const SimTraceOpti
     res.notes.push_back("replicates = 1: the simulations' run-to-run noise is not estimated and counts as zero, so "
                         "the residual test treats the model as exact");
   const Eigen::MatrixXd J = J_all.topRows(C);
+  Columns Jx{J, Eigen::VectorXd(static_cast<Eigen::Index>(P)), Eigen::VectorXd(static_cast<Eigen::Index>(P))};
+  for (std::size_t k = 0; k < P; ++k) {
+    Jx.lo(static_cast<Eigen::Index>(k)) = spec.parameters[k].low - spec.parameters[k].start;
+    Jx.hi(static_cast<Eigen::Index>(k)) = spec.parameters[k].high - spec.parameters[k].start;
+  }
 
   // 2. Calibrate the declared parameters; residual against noise.
   const std::vector<bool> all(static_cast<std::size_t>(C), true);
-  const Fit declared = fit(p, J, all);
+  const Fit declared = fit(p, Jx, all);
   if (!declared.ok)
     throw ConfigError(SourceLocation{spec.file.string(), 0, 0}, "model.parameters",
                       "the declared parameters are not identifiable on the measured conditions (their finite-"
@@ -333,9 +349,13 @@ SimTraceResult run_simulation_trace(const SimTraceSpec& spec, const SimTraceOpti
   for (std::size_t k = 0; k < P; ++k) {
     res.theta_before.push_back(spec.parameters[k].start + declared.beta(static_cast<Eigen::Index>(k)));
     res.theta_before_se.push_back(declared.se(static_cast<Eigen::Index>(k)));
+    if (declared.at_bound[k])
+      res.notes.push_back(fmt::format("the data pull {} beyond its range [{:g}, {:g}]: it is held at {:g} (the "
+                                      "declared model cannot reach the data there)", spec.parameters[k].name,
+                                      spec.parameters[k].low, spec.parameters[k].high, res.theta_before.back()));
   }
   res.residual_before_linearised = residual_test(p, declared, static_cast<int>(P), spec.alpha, "linearised");
-  res.error_before_linearised = linearised_error(p, J, declared);
+  res.error_before_linearised = linearised_error(p, Jx, declared);
   for (Eigen::Index c = 0; c < Call; ++c) {
     SimCondition sc;
     sc.values = setup.values[static_cast<std::size_t>(c)];
@@ -362,7 +382,7 @@ SimTraceResult run_simulation_trace(const SimTraceSpec& spec, const SimTraceOpti
   // 3. Candidates (evaluated whatever the residual test says, so the report can show them; added only below).
   std::vector<SimCandidateResult> cand;
   for (std::size_t j = 0; j < K; ++j)
-    cand.push_back(evaluate(spec, j, p, J, G_all.col(static_cast<Eigen::Index>(j)).head(C), declared));
+    cand.push_back(evaluate(spec, j, p, Jx, G_all.col(static_cast<Eigen::Index>(j)).head(C), declared));
   {
     std::vector<double> pv;
     std::vector<std::size_t> idx;
@@ -393,10 +413,9 @@ SimTraceResult run_simulation_trace(const SimTraceSpec& spec, const SimTraceOpti
     if (res.added && spec.candidates[j].name == *res.added) added_j = j;
   if (res.added) {
     const auto& c = spec.candidates[added_j];
-    Eigen::MatrixXd D(C, static_cast<Eigen::Index>(P) + 1);
-    D << J, G_all.col(static_cast<Eigen::Index>(added_j)).head(C);
-    const Fit after = fit(p, D, all);
-    res.error_after_linearised = linearised_error(p, D, after);
+    const Columns X = with_candidate(Jx, G_all.col(static_cast<Eigen::Index>(added_j)).head(C), c);
+    const Fit after = fit(p, X, all);
+    res.error_after_linearised = linearised_error(p, X, after);
     for (Eigen::Index cc = 0; cc < Call; ++cc) {
       Eigen::VectorXd row(static_cast<Eigen::Index>(P) + 1);
       row << J_all.row(cc).transpose(), G_all(cc, static_cast<Eigen::Index>(added_j));
