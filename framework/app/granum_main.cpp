@@ -2,6 +2,8 @@
 #include <fmt/format.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <unistd.h>
 #include <iostream>
 
 #include "cli_common.hpp"
@@ -36,6 +38,13 @@ void usage(std::FILE* to) {
 
 int main(int argc, char** argv) {
   using namespace granum;
+  // OpenMP's default (spinning) barriers cost a scheduler time slice each when another process holds a core: the
+  // step loop with 2 threads then ran 10x slower than with 1, while passive waiting costs nothing measurable on an
+  // idle machine (docs/performance.md). libgomp reads OMP_WAIT_POLICY once, when it is loaded, so the variable is
+  // set and the program re-executed before any OpenMP region. A user's own setting is kept.
+  if (!std::getenv("OMP_WAIT_POLICY") && setenv("OMP_WAIT_POLICY", "PASSIVE", 1) == 0) {
+    execv("/proc/self/exe", argv);  // returns only on failure: then go on with the default policy
+  }
   cli::Args a;
   std::string level = "info";
   for (int i = 1; i < argc; ++i) {
