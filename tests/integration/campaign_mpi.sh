@@ -18,6 +18,10 @@ if OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "$mpirun" --version
 else
   mpi=("$mpirun" -n 2)
 fi
+# Under the sanitizer pass (scripts/sanitize.sh) Open MPI's own allocations leak at MPI_Finalize, from MCA
+# components that are unloaded before LeakSanitizer reports (their frames are "<unknown module>", so no suppression
+# can name them): leak checking is off for this test's processes only; memory errors are still fatal.
+if [ -n "${ASAN_OPTIONS:-}" ]; then export ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0"; fi
 count_results() { (find "$1/points" -name results.json 2>/dev/null || true) | wc -l; }
 # Compared columns: point, run_order, replicate, the factors, the response, status (not the error text, not the time).
 table() { cut -d, -f1-7 "$1/results.csv"; }
