@@ -7,7 +7,9 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <memory>
+#include <string>
 
 #include "granum/study/posterior.hpp"
 #include "granum/study/random.hpp"
@@ -86,14 +88,20 @@ Coverage run(double sigma, int datasets, std::uint64_t seed) {
 }  // namespace
 
 TEST_CASE("95 % posterior intervals cover the truth 95 % +- 3 % at two noise levels", "[coverage][posterior]") {
+  // GRANUM_TEST_REDUCED=1 (the sanitizer pass, scripts/sanitize.sh): 60 datasets instead of 500 exercise the same
+  // code for memory errors; the band is widened to what 60 datasets can tell (binomial sd 2.8 %: 0.80 is 5 sd below).
+  const char* env = std::getenv("GRANUM_TEST_REDUCED");
+  const bool reduced = env && std::string(env) == "1";
+  const int datasets = reduced ? 60 : 500;
+  const double lo = reduced ? 0.80 : 0.92, hi = reduced ? 1.0 : 0.98;
   for (const double sigma : {0.05, 1.0}) {
-    const Coverage c = run(sigma, 500, sigma < 0.5 ? 17 : 18);
+    const Coverage c = run(sigma, datasets, sigma < 0.5 ? 17 : 18);
     for (int j = 0; j < 2; ++j) {
       const double rate = static_cast<double>(c.covered[j]) / c.datasets;
       WARN("noise sd " << sigma << ", parameter " << (j ? "q" : "p") << ": coverage " << rate << " over " << c.datasets
                        << " datasets, mean posterior/prior sd ratio " << c.mean_sd_ratio[j] << ", R-hat > 1.1 in " << c.unconverged << " datasets");
-      CHECK(rate >= 0.92);
-      CHECK(rate <= 0.98);
+      CHECK(rate >= lo);
+      CHECK(rate <= hi);
       // Both parameters are identified at both levels (the coverage claim is about identified parameters).
       CHECK(c.mean_sd_ratio[j] < 0.5);
     }
