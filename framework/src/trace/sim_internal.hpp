@@ -57,6 +57,10 @@ SimError simulated_error(const Problem& p, const Eigen::VectorXd& sim, const Sim
 // The residual test of simulated predictions (q parameters were fitted to the same data).
 SimResidualTest simulated_residual_test(const Problem& p, const Eigen::VectorXd& sim, int q, double alpha);
 
+// Variance of (ybar_c - pred_c) at the start point: the measured mean's and the start point's run mean's
+// (s2e / n_c + s2m / R). Its inverse weights every fit and every weighted inner product.
+Eigen::VectorXd residual_variance(const Problem& p);
+
 // Weighted inner products over the measured conditions.
 double wdot(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Eigen::VectorXd& w);
 // a with its weighted projection on the columns of J removed.

@@ -13,13 +13,6 @@ namespace granum::trace::sim {
 
 namespace {
 
-// Variance of (ybar_c - pred_c) at the start point: the measured mean's and the start point's run mean's.
-Eigen::VectorXd residual_variance(const Problem& p) {
-  Eigen::VectorXd v(p.ybar.size());
-  for (Eigen::Index c = 0; c < v.size(); ++c) v(c) = p.s2e / p.n(c) + p.s2m / p.R;
-  return v;
-}
-
 // Satterthwaite: degrees of freedom of s2e / n + s2m / R from those of its two estimates.
 double satterthwaite(const Problem& p) {
   const double va = p.s2e / p.n.mean(), vb = p.s2m / p.R;
@@ -55,6 +48,12 @@ Eigen::VectorXd loo_prediction(const Problem& p, const Columns& X, const std::ve
 }
 
 }  // namespace
+
+Eigen::VectorXd residual_variance(const Problem& p) {
+  Eigen::VectorXd v(p.ybar.size());
+  for (Eigen::Index c = 0; c < v.size(); ++c) v(c) = p.s2e / p.n(c) + p.s2m / p.R;
+  return v;
+}
 
 double wdot(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Eigen::VectorXd& w) {
   return (a.array() * b.array() * w.array()).sum();

@@ -79,18 +79,12 @@ Problem problem_of(const Measured& m, const Eigen::VectorXd& m0, const Noise& no
   return p;
 }
 
-Eigen::VectorXd column_weights(const Problem& p) {
-  Eigen::VectorXd w(p.ybar.size());
-  for (Eigen::Index c = 0; c < w.size(); ++c) w(c) = 1 / (p.s2e / p.n(c) + p.s2m / p.R);
-  return w;
-}
+Eigen::VectorXd column_weights(const Problem& p) { return residual_variance(p).cwiseInverse(); }
 
 double wcos(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Eigen::VectorXd& w) {
   const double na = std::sqrt(wdot(a, a, w)), nb = std::sqrt(wdot(b, b, w));
   return na > 0 && nb > 0 ? wdot(a, b, w) / (na * nb) : 0;
 }
-
-double clamp(double v, double lo, double hi) { return std::min(hi, std::max(lo, v)); }
 
 // Evaluates one candidate against the declared fit (everything but the ranking and Holm).
 // The declared columns plus candidate j's signature, with their ranges.
@@ -263,13 +257,13 @@ void confirm_by_runs(const SimTraceSpec& spec, Runner& runner, const Setup& setu
     if (tb[k] < prm.low || tb[k] > prm.high)
       res.notes.push_back(fmt::format("calibrated {} = {:.4g} lies outside its range [{:g}, {:g}]; the "
                                       "confirmation runs use the nearest bound", prm.name, tb[k], prm.low, prm.high));
-    tb[k] = clamp(tb[k], prm.low, prm.high);
-    ta[k] = clamp(ta[k], prm.low, prm.high);
+    tb[k] = std::clamp(tb[k], prm.low, prm.high);
+    ta[k] = std::clamp(ta[k], prm.low, prm.high);
   }
   std::vector<RunVariant> confirm{{"calibrated", parameter_sets(spec, tb)}};
   if (res.added) {
     const auto& c = spec.candidates[added_j];
-    confirm.push_back(candidate_variant(spec, ta, c, clamp(res.added_strength, c.low, c.high), "calibrated + " + c.name));
+    confirm.push_back(candidate_variant(spec, ta, c, std::clamp(res.added_strength, c.low, c.high), "calibrated + " + c.name));
   }
   const Eigen::MatrixXd S = runner.means(setup.sets, confirm, nullptr);
   for (Eigen::Index c = 0; c < Call; ++c) {
