@@ -21,10 +21,12 @@ wanted=${GRANUM_ASAN_TARGETS:-}
 # -fsanitize=address,undefined plus the libFuzzer coverage hooks (tests/fuzz/fuzz_hook.cmake), the test suite runs
 # in it, and scripts/fuzz.sh then runs the fuzz targets of the same build (GRANUM_FUZZ_BUILD_DIR=build-asan,
 # GRANUM_FUZZ_NO_BUILD=1): one instrumented build of the whole tree instead of two. Without clang: g++ with
-# GRANUM_SANITIZE (no fuzz targets). -O1 -g: readable stack traces, tests still fast enough.
+# GRANUM_SANITIZE (no fuzz targets). -O1: the tests run ~7x faster than at -O0 (measured: a study test 24 s vs 177 s).
+# -gline-tables-only: stack traces keep file:line; compiling is ~20 % faster than with full -g (measured on
+# engine/simulation.cpp: 22.6 s vs 29.8 s).
 cxx=${GRANUM_ASAN_CXX:-clang++-14}
 if command -v "$cxx" > /dev/null; then
-  cmake -S . -B "$build" -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
+  cmake -S . -B "$build" -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -gline-tables-only" \
         -DGRANUM_BUILD_BENCHMARKS=OFF -DGRANUM_BUILD_TESTS=ON \
         -DCMAKE_PROJECT_Granum_INCLUDE="$(pwd)/tests/fuzz/fuzz_hook.cmake" >/dev/null
 else
@@ -60,8 +62,9 @@ fi
 # Child processes (the granum CLI spawned by the integration tests) inherit these options.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-# The slow simulation tests (the small wheat drum, the kill -9 checkpoint test) run at a reduced size here: the
-# sanitizers check memory and UB, the full-size physics assertions ran in the normal suite.
+# The slow simulation and Monte Carlo tests (tests/reduced_size.hpp: the small wheat drum, the kill -9 checkpoint
+# test, the simulation-backed trace, the joint posterior, the trace's robustness rates, posterior coverage) run at a
+# reduced size here: the sanitizers check memory and UB, the full-size assertions ran in the Release suite.
 export GRANUM_TEST_REDUCED=1
 echo "sanitize.sh: ctest${filter:+ -R '$filter'} -LE install"
 if [ -n "$filter" ]; then

@@ -16,6 +16,7 @@ function(granum_unit_test module)
   endif()
   add_executable(test_${module} ${srcs} $<TARGET_OBJECTS:granum_catch_main>)
   target_link_libraries(test_${module} PRIVATE granum_${module} Catch2::Catch2 granum_warnings ${ARGN})
+  target_include_directories(test_${module} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")  # reduced_size.hpp
   target_compile_definitions(test_${module} PRIVATE
     GRANUM_TEST_DATA_DIR="${GRANUM_TEST_DATA_DIR}"
     GRANUM_SHARED_DIR="${GRANUM_SHARED_DIR}"

@@ -6,7 +6,7 @@ if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
 endif()
 set(GRANUM_FUZZ ON)
 add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
-                    -fno-omit-frame-pointer -g)
+                    -fno-omit-frame-pointer -gline-tables-only)  # file:line in reports; faster than -g
 add_link_options(-fsanitize=address,undefined)
 # (add_subdirectory is not allowed in deferred calls: the target file is included instead.)
 # DEFER evaluates its arguments when it runs, so the path is expanded now through EVAL.

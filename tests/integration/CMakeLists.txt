@@ -4,6 +4,7 @@ add_subdirectory(${CMAKE_SOURCE_DIR}/tests/plugins ${CMAKE_BINARY_DIR}/test_plug
 file(GLOB srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 add_executable(test_integration ${srcs} $<TARGET_OBJECTS:granum_catch_main>)
 target_link_libraries(test_integration PRIVATE granum Catch2::Catch2 nlohmann_json::nlohmann_json granum_warnings)
+target_include_directories(test_integration PRIVATE "${CMAKE_SOURCE_DIR}/tests")  # reduced_size.hpp
 get_property(plugin_targets GLOBAL PROPERTY GRANUM_PLUGIN_TARGETS)
 add_dependencies(test_integration granum_cli granum_test_good granum_test_bad_abi granum_test_no_entry
                  granum_test_duplicate granum_test_empty ${plugin_targets})

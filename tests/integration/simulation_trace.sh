@@ -8,7 +8,9 @@
 #   confounded: y_friction vs y_rolling (both act only at the y plate): reported as not separable, nothing added.
 #   negative:   data from the declared model alone (A = 0.5, plates as declared): nothing significant, nothing added.
 # Then: the same trace again reuses every run and gives the same result; a bad trace file exits 2 at file:line.
-# GRANUM_TEST_REDUCED=1 (sanitizer pass): shorter runs, one seed per condition; only the pipeline is checked.
+# GRANUM_TEST_REDUCED=1 (sanitizer pass): the positive trace only (it walks every stage: calibration, residual,
+# ranking, VIF refusal, joint refit, confirmation runs), shorter runs with one replicate and two seeds, then the
+# re-run and the bad file; the pipeline is checked, not the statistics (those ran at full size in the Release suite).
 set -euo pipefail
 granum="$1"; data="$2"
 work=$(mktemp -d)
@@ -18,9 +20,7 @@ reduced="${GRANUM_TEST_REDUCED:-0}"
 seeds="101 102 103 104"
 if [ "$reduced" = "1" ]; then
   seeds="101 102"
-  for f in positive confounded negative; do
-    sed -i 's/^replicates = 2$/replicates = 1\nset = ["simulation.duration=1.2", "observers.aor.samples=5"]/' "$work/$f.toml"
-  done
+  sed -i 's/^replicates = 2$/replicates = 1\nset = ["simulation.duration=1.0", "observers.aor.samples=4"]/' "$work/positive.toml"
 fi
 
 # measured.csv at A = 0.5 and the given grain-y friction (two runs at a time; rows in a fixed order).
@@ -28,7 +28,7 @@ measure() {
   local out="$1" yf="$2" m s
   mkdir -p "$work/data"
   local extra=()
-  [ "$reduced" = "1" ] && extra=(--set simulation.duration=1.2 --set observers.aor.samples=5)
+  [ "$reduced" = "1" ] && extra=(--set simulation.duration=1.0 --set observers.aor.samples=4)
   for m in w x y z; do
     for s in $seeds; do
       local dir="$work/data/$m.$yf.$s"
@@ -50,9 +50,14 @@ measure() {
   mv "$out.tmp" "$out"
 }
 measure "$work/measured_hidden.csv" 0.45
-measure "$work/measured_declared.csv" 0.2
+traces="positive confounded negative"
+if [ "$reduced" = "1" ]; then
+  traces="positive"
+else
+  measure "$work/measured_declared.csv" 0.2
+fi
 
-for t in positive confounded negative; do
+for t in $traces; do
   "$granum" trace "$work/$t.toml" --jobs 2 --threads 1 > "$work/$t.txt" 2> "$work/$t.err" || { cat "$work/$t.err"; exit 1; }
   test -s "$work/out/$t.json" && test -s "$work/out/$t.md" && test -s "$work/out/$t.svg"
 done
@@ -60,14 +65,16 @@ done
 python3 - "$work/out" "$reduced" <<'PY'
 import json, sys
 out, reduced = sys.argv[1], sys.argv[2] == "1"
-pos, conf, neg = (json.load(open(f"{out}/{n}.json")) for n in ("positive", "confounded", "negative"))
-for j in (pos, conf, neg):
+names = ("positive",) if reduced else ("positive", "confounded", "negative")
+for n in names:
+    j = json.load(open(f"{out}/{n}.json"))
     for k in ("residual", "ranking", "added", "error_before", "error_after", "per_condition", "noise"):
         assert k in j, k
     assert j["residual"]["basis"] == "simulated" and j["error_after"]["basis"] == "simulated"
 if reduced:
-    print("reduced: the three traces ran and wrote their reports")
+    print("reduced: the positive trace ran and wrote its report")
     sys.exit(0)
+pos, conf, neg = (json.load(open(f"{out}/{n}.json")) for n in names)
 # Positive control.
 assert pos["residual"]["significant"], pos["residual"]
 assert pos["ranking"][0]["name"] == "y_friction", [r["name"] for r in pos["ranking"]]

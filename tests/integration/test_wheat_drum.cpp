@@ -24,6 +24,7 @@
 #include "granum/geometry/size_classes.hpp"
 #include "granum/scenario/builder.hpp"
 #include "granum/scenario/scenario.hpp"
+#include "reduced_size.hpp"
 
 using namespace granum;
 namespace fs = std::filesystem;
@@ -134,8 +135,7 @@ TEST_CASE("small wheat drum: AOR finite, in (10, 70) deg, and larger with partic
   // GRANUM_TEST_REDUCED=1 (the sanitizer pass of CI, scripts/sanitize.sh): one short run of 40 seeds, checked for a
   // clean exit and well-formed outputs only; the physics (the AOR and its growth with friction) is asserted by the
   // full-size run of the normal suite.
-  const char* env = std::getenv("GRANUM_TEST_REDUCED");
-  const bool reduced = env && std::string(env) == "1";
+  const bool reduced = granum::test::reduced_size();
   for (int k = 0; k < (reduced ? 1 : 2); ++k) {
     const fs::path out = d / ("run_" + std::to_string(k));
     const int rc = run_granum("run \"" + (d / "drum.toml").string() + "\" --output \"" + out.string() +

@@ -11,6 +11,7 @@
 #include "granum/io/json_file.hpp"
 #include "granum/study/study_cli.hpp"
 #include "cli_test_helpers.hpp"
+#include "reduced_size.hpp"
 
 using granum::study::run_study_cli;
 namespace fs = std::filesystem;
@@ -56,11 +57,15 @@ TEST_CASE("study joint: eight drums, shared A and B, per-material D and E", "[cl
   Capture cap;
   const fs::path d = temp_dir();
   const std::string out = (d / "joint.json").string();
-  REQUIRE(run_study_cli({"joint", kExample + "uncertainty/joint_drums.toml", "--iterations", "60000", "--seed", "2",
-                         "--json", out}) == 0);
+  // Reduced size (sanitizer pass): a short chain walks the same code; the Monte Carlo assertions need the full one.
+  const bool reduced = granum::test::reduced_size();
+  REQUIRE(run_study_cli({"joint", kExample + "uncertainty/joint_drums.toml", "--iterations", reduced ? "4000" : "60000",
+                         "--seed", "2", "--json", out}) == 0);
   const auto j = granum::io::read_json(out);
   REQUIRE(j["posterior"]["parameters"].size() == 10);
   REQUIRE(j["predictions"].size() == 8);
+  REQUIRE(j.contains("sequential"));
+  if (reduced) return;
   // The four 90° drums share one prediction (one surface of A, B): equal within Monte Carlo noise.
   std::map<std::string, nlohmann::json> pred;
   for (const auto& p : j["predictions"]) pred[p["condition"].get<std::string>()] = p;
@@ -77,7 +82,6 @@ TEST_CASE("study joint: eight drums, shared A and B, per-material D and E", "[cl
     if (p["name"] == "D_Soil") d_soil = p["median"].get<double>();
   CHECK(d_soil > 0.5);
   // The sequential procedure is reported next to the joint intervals, with the published points.
-  REQUIRE(j.contains("sequential"));
   CHECK(j["sequential"]["parameters"][0]["name"] == "A");
   CHECK(j["sequential"]["parameters"][0]["sequential"].get<double>() == Approx(0.15));
 }

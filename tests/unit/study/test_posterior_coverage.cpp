@@ -6,6 +6,8 @@
 // Run alone with:  test_study "[coverage]"
 #include <catch2/catch.hpp>
 
+#include "reduced_size.hpp"
+
 #include <cmath>
 #include <cstdlib>
 #include <memory>
@@ -90,8 +92,7 @@ Coverage run(double sigma, int datasets, std::uint64_t seed) {
 TEST_CASE("95 % posterior intervals cover the truth 95 % +- 3 % at two noise levels", "[coverage][posterior]") {
   // GRANUM_TEST_REDUCED=1 (the sanitizer pass, scripts/sanitize.sh): 60 datasets instead of 500 exercise the same
   // code for memory errors; the band is widened to what 60 datasets can tell (binomial sd 2.8 %: 0.80 is 5 sd below).
-  const char* env = std::getenv("GRANUM_TEST_REDUCED");
-  const bool reduced = env && std::string(env) == "1";
+  const bool reduced = granum::test::reduced_size();
   const int datasets = reduced ? 60 : 500;
   const double lo = reduced ? 0.80 : 0.92, hi = reduced ? 1.0 : 0.98;
   for (const double sigma : {0.05, 1.0}) {

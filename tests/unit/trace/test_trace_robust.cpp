@@ -1,8 +1,13 @@
 // "A trace that does not fool itself" (issue 9): each robustness behaviour against a known truth, with its error
 // rate measured over many seeds. Bounds are binomial: for a procedure whose rate is exactly p the bound is
 // exceeded with the probability stated next to it (seeds are fixed, so every outcome is deterministic).
+// GRANUM_TEST_REDUCED=1 (the sanitizer pass): 1/25 of the seeds walk the same code and the rate bounds are not
+// asserted (they need the full count; the Release suite asserts them).
 #include <catch2/catch.hpp>
 
+#include "reduced_size.hpp"
+
+#include <algorithm>
 #include <cmath>
 
 #include "granum/trace/trace.hpp"
@@ -20,7 +25,13 @@ TraceResult trace(const TraceData& d, const std::vector<std::string>& cands, con
   return run_trace(d, make_surrogate(d, "quadratic"), parse_candidates(cands, d.factors), o);
 }
 bool added(const TraceResult& r, const std::string& name) { return r.added && *r.added == name; }
+// Number of seeds of a rate test: all of them, or 1/25 (at least 2) at reduced size.
+std::uint64_t n_seeds(std::uint64_t n) { return granum::test::reduced_size() ? std::max<std::uint64_t>(2, n / 25) : n; }
 }  // namespace
+
+// A bound on a rate over many seeds: asserted at full size only.
+#define RATE_CHECK(...) \
+  if (!granum::test::reduced_size()) CHECK(__VA_ARGS__)
 
 TEST_CASE("clean data: 500 datasets from the declared model, the trace adds nothing in >= 94 %", "[trace][robust][null]") {
   // The declared quadratic is true, noise only (independent observations, 3 per run in one data row each, so the
@@ -32,7 +43,7 @@ TEST_CASE("clean data: 500 datasets from the declared model, the trace adds noth
   s.rows = true;
   std::vector<std::string> cands = kMany;
   cands.push_back("drift");
-  for (std::uint64_t seed = 5000; seed < 5500; ++seed) {
+  for (std::uint64_t seed = 5000; seed < 5000 + n_seeds(500); ++seed) {
     const auto r = trace(robust::generate(seed, s), cands);
     flagged += r.significant;
     add += r.added.has_value();
@@ -45,13 +56,13 @@ TEST_CASE("clean data: 500 datasets from the declared model, the trace adds noth
   WARN("clean 500: flagged " << flagged << ", added " << add << ", pseudo-replication " << pseudo
                               << ", heteroscedastic " << hetero << ", outlier named " << outlier << ", unexplained "
                               << unexplained << ", refused as confounded " << confounded);
-  CHECK(add <= 30);
+  RATE_CHECK(add <= 30);
   // Each check is a level-alpha test under this null; 40 of 500 is 8 % (P(Bin(500, .05) > 40) = 0.0097).
-  CHECK(flagged <= 40);
-  CHECK(hetero <= 40);
-  CHECK(outlier <= 40);
-  CHECK(unexplained <= 40);
-  CHECK(pseudo <= 12);  // alpha 1 %: P(Bin(500, .01) > 12) = 0.0053
+  RATE_CHECK(flagged <= 40);
+  RATE_CHECK(hetero <= 40);
+  RATE_CHECK(outlier <= 40);
+  RATE_CHECK(unexplained <= 40);
+  RATE_CHECK(pseudo <= 12);  // alpha 1 %: P(Bin(500, .01) > 12) = 0.0053
 }
 
 TEST_CASE("score screen: many candidates screened, only the strongest refitted, the planted one found", "[trace][robust][screen]") {
@@ -64,7 +75,7 @@ TEST_CASE("score screen: many candidates screened, only the strongest refitted, 
   robust::Spec s;
   s.mean = [](double a, double b) { return synth::quadratic(a, b) + 0.8 * a * a * a; };
   int found = 0, refit_ok = 0, top3 = 0;
-  for (std::uint64_t seed = 100; seed < 140; ++seed) {
+  for (std::uint64_t seed = 100; seed < 100 + n_seeds(40); ++seed) {
     const auto r = trace(robust::generate(seed, s), kMany, o);
     found += added(r, "A3");
     refit_ok += r.refitted <= 5 && r.screened == 11;
@@ -72,9 +83,9 @@ TEST_CASE("score screen: many candidates screened, only the strongest refitted, 
       if (c.candidate.name == "A3") top3 += c.evaluated;
   }
   WARN("screen: A3 added " << found << "/40, refits <= 5 in " << refit_ok << ", A3 among the refitted " << top3);
-  CHECK(found >= 38);
-  CHECK(refit_ok == 40);
-  CHECK(top3 >= 39);
+  RATE_CHECK(found >= 38);
+  RATE_CHECK(refit_ok == 40);
+  RATE_CHECK(top3 >= 39);
 }
 
 TEST_CASE("influence: one gross outlier is named and does not get an effect added", "[trace][robust][influence]") {
@@ -90,7 +101,7 @@ TEST_CASE("influence: one gross outlier is named and does not get an effect adde
   off.influence_check = false;
   int named = 0, add = 0, add_unchecked = 0, flagged = 0, other_named = 0;
   const int seeds = 100;
-  for (std::uint64_t seed = 700; seed < 700 + seeds; ++seed) {
+  for (std::uint64_t seed = 700; seed < 700 + n_seeds(seeds); ++seed) {
     const auto d = robust::generate(seed, s);
     const auto r = trace(d, kMany);
     const int bad = robust::outlier_index(d, 5);
@@ -102,12 +113,12 @@ TEST_CASE("influence: one gross outlier is named and does not get an effect adde
   }
   WARN("outlier: flagged " << flagged << ", named " << named << "/" << seeds << ", other runs named " << other_named
                            << ", added " << add << " (without the deletion check " << add_unchecked << ")");
-  CHECK(add <= 6);
-  CHECK(add_unchecked >= 10);  // the failure the check prevents
+  RATE_CHECK(add <= 6);
+  RATE_CHECK(add_unchecked >= 10);  // the failure the check prevents
   robust::Spec three = s;
   three.replicates = 3;
   int named3 = 0, other3 = 0;
-  for (std::uint64_t seed = 700; seed < 700 + seeds; ++seed) {
+  for (std::uint64_t seed = 700; seed < 700 + n_seeds(seeds); ++seed) {
     const auto d = robust::generate(seed, three);
     const auto r = trace(d, kMany);
     const int bad = robust::outlier_index(d, 5);
@@ -115,8 +126,8 @@ TEST_CASE("influence: one gross outlier is named and does not get an effect adde
     for (const auto& o : r.outliers) other3 += o.observation != bad;
   }
   WARN("outlier, 3 observations per run: named " << named3 << "/" << seeds << ", other observations named " << other3);
-  CHECK(named3 >= 90);
-  CHECK(other3 <= 10);
+  RATE_CHECK(named3 >= 90);
+  RATE_CHECK(other3 <= 10);
 }
 
 TEST_CASE("confounding: a covariate nearly equal to a declared factor is refused and the separating run named", "[trace][robust][confounded]") {
@@ -130,7 +141,7 @@ TEST_CASE("confounding: a covariate nearly equal to a declared factor is refused
   s.covariate = [](double a, double, std::mt19937_64& rng) { return a + 0.05 * a * a * a + 0.02 * synth::gauss(rng); };
   int refused = 0, wrongly_added = 0, named_ok = 0;
   const int seeds = 40;
-  for (std::uint64_t seed = 900; seed < 900 + seeds; ++seed) {
+  for (std::uint64_t seed = 900; seed < 900 + n_seeds(seeds); ++seed) {
     const auto r = trace(robust::generate(seed, s), {"covariate:W", "B3", "A2B"});
     refused += r.attribution == "confounded";
     wrongly_added += added(r, "covariate:W");
@@ -143,18 +154,18 @@ TEST_CASE("confounding: a covariate nearly equal to a declared factor is refused
   }
   WARN("confounded: refused " << refused << "/" << seeds << ", W added " << wrongly_added << ", separating run ok "
                               << named_ok);
-  CHECK(refused >= 38);
-  CHECK(wrongly_added == 0);
-  CHECK(named_ok >= 38);
+  RATE_CHECK(refused >= 38);
+  RATE_CHECK(wrongly_added == 0);
+  RATE_CHECK(named_ok >= 38);
 
   robust::Spec t;
   t.covariate = [](double, double b, std::mt19937_64& rng) { return b * b * b / 8 + 0.05 * synth::gauss(rng); };
   t.covariate_effect = 4.0;
   int found = 0;
-  for (std::uint64_t seed = 950; seed < 950 + seeds; ++seed)
+  for (std::uint64_t seed = 950; seed < 950 + n_seeds(seeds); ++seed)
     found += added(trace(robust::generate(seed, t), {"covariate:W", "A3", "AB2"}), "covariate:W");
   WARN("not confounded: W added " << found << "/" << seeds);
-  CHECK(found >= 36);
+  RATE_CHECK(found >= 36);
 }
 
 TEST_CASE("pseudo-replication: sub-samples of one run are detected and averaged", "[trace][robust][pseudo]") {
@@ -170,7 +181,7 @@ TEST_CASE("pseudo-replication: sub-samples of one run are detected and averaged"
   off.detect_pseudo_replication = false;
   const int seeds = 100;
   int ids_detected = 0, ids_added = 0, rows_detected = 0, rows_added = 0, naive_flagged = 0, naive_added = 0;
-  for (std::uint64_t seed = 1200; seed < 1200 + seeds; ++seed) {
+  for (std::uint64_t seed = 1200; seed < 1200 + n_seeds(seeds); ++seed) {
     robust::Spec a = s;
     a.run_ids = true;
     const auto ra = trace(robust::generate(seed, a), kMany);
@@ -189,23 +200,23 @@ TEST_CASE("pseudo-replication: sub-samples of one run are detected and averaged"
   WARN("pseudo-replication: run ids detected " << ids_detected << ", added " << ids_added << "; rows detected "
                                                << rows_detected << ", added " << rows_added << "; undetected: flagged "
                                                << naive_flagged << ", added " << naive_added << " of " << seeds);
-  CHECK(ids_detected == seeds);
-  CHECK(rows_detected >= 95);
-  CHECK(ids_added <= 6);
-  CHECK(rows_added <= 6);
-  CHECK(naive_flagged >= 60);
-  CHECK(naive_added >= 10);  // the failure the detection prevents
+  RATE_CHECK(ids_detected == seeds);
+  RATE_CHECK(rows_detected >= 95);
+  RATE_CHECK(ids_added <= 6);
+  RATE_CHECK(rows_added <= 6);
+  RATE_CHECK(naive_flagged >= 60);
+  RATE_CHECK(naive_added >= 10);  // the failure the detection prevents
 
   robust::Spec p = s;
   p.rows = true;
   p.mean = [](double a, double b) { return synth::quadratic(a, b) + 1.5 * a * a * a; };
   int found = 0;
-  for (std::uint64_t seed = 1400; seed < 1440; ++seed) {
+  for (std::uint64_t seed = 1400; seed < 1400 + n_seeds(40); ++seed) {
     const auto r = trace(robust::generate(seed, p), kMany);
     found += r.pseudo_replication.averaged && r.n == 13 && added(r, "A3");
   }
   WARN("pseudo-replication with a planted A3: found on run means " << found << "/40");
-  CHECK(found >= 32);
+  RATE_CHECK(found >= 32);
 }
 
 TEST_CASE("heteroscedastic noise is reported, not mistaken for a missing mean effect", "[trace][robust][hetero]") {
@@ -222,7 +233,7 @@ TEST_CASE("heteroscedastic noise is reported, not mistaken for a missing mean ef
   off.fit_weights = false;
   const int seeds = 200;
   int detected = 0, claims = 0, claims_unweighted = 0, add = 0;
-  for (std::uint64_t seed = 2000; seed < 2000 + seeds; ++seed) {
+  for (std::uint64_t seed = 2000; seed < 2000 + n_seeds(seeds); ++seed) {
     const auto d = robust::generate(seed, s);
     const auto r = trace(d, kMany);
     detected += r.heteroscedasticity.detected;
@@ -233,24 +244,24 @@ TEST_CASE("heteroscedastic noise is reported, not mistaken for a missing mean ef
   }
   WARN("heteroscedastic: detected " << detected << "/" << seeds << ", mean effect claimed " << claims << " (added "
                                     << add << "; unweighted gate " << claims_unweighted << ")");
-  CHECK(detected >= 190);
-  CHECK(claims <= 12);
-  CHECK(claims < claims_unweighted);
+  RATE_CHECK(detected >= 190);
+  RATE_CHECK(claims <= 12);
+  RATE_CHECK(claims < claims_unweighted);
 
   robust::Spec p = s;
   p.mean = [](double a, double b) { return synth::quadratic(a, b) + 1.0 * a * a * a; };
   int found = 0;
-  for (std::uint64_t seed = 2400; seed < 2440; ++seed) found += added(trace(robust::generate(seed, p), kMany), "A3");
+  for (std::uint64_t seed = 2400; seed < 2400 + n_seeds(40); ++seed) found += added(trace(robust::generate(seed, p), kMany), "A3");
   WARN("heteroscedastic with a planted A3: added " << found << "/40");
-  CHECK(found >= 30);
+  RATE_CHECK(found >= 30);
 
   // Homoscedastic noise with 6 observations per run: the Brown-Forsythe test keeps its level (bound 8 %).
   robust::Spec q;
   q.replicates = 6;
   int false_alarm = 0;
-  for (std::uint64_t seed = 2500; seed < 2700; ++seed) false_alarm += trace(robust::generate(seed, q), {"A3"}).heteroscedasticity.detected;
+  for (std::uint64_t seed = 2500; seed < 2500 + n_seeds(200); ++seed) false_alarm += trace(robust::generate(seed, q), {"A3"}).heteroscedasticity.detected;
   WARN("homoscedastic: heteroscedasticity reported " << false_alarm << "/200");
-  CHECK(false_alarm <= 16);
+  RATE_CHECK(false_alarm <= 16);
 }
 
 TEST_CASE("unexplained discrepancy: a local bump no candidate describes is reported with its place", "[trace][robust][unexplained]") {
@@ -261,7 +272,7 @@ TEST_CASE("unexplained discrepancy: a local bump no candidate describes is repor
   s.mean = [](double a, double b) { return synth::quadratic(a, b) + (a == 1 && b == 1 ? 3.0 : 0.0); };
   const int seeds = 100;
   int present = 0, at_corner = 0, add = 0;
-  for (std::uint64_t seed = 3000; seed < 3000 + seeds; ++seed) {
+  for (std::uint64_t seed = 3000; seed < 3000 + n_seeds(seeds); ++seed) {
     const auto r = trace(robust::generate(seed, s), {"A3", "B3", "A2B", "AB2", "tan_deg", "log"});
     add += r.added.has_value();
     if (!r.unexplained.present || r.unexplained.where.empty()) continue;
@@ -270,9 +281,9 @@ TEST_CASE("unexplained discrepancy: a local bump no candidate describes is repor
     at_corner += std::abs(w.x(0) - 0.45) < 1e-9 && std::abs(w.x(1) - 0.45) < 1e-9;
   }
   WARN("bump: unexplained reported " << present << "/" << seeds << ", corner first " << at_corner << ", added " << add);
-  CHECK(present >= 90);
-  CHECK(at_corner >= 90);
-  CHECK(add <= 10);
+  RATE_CHECK(present >= 90);
+  RATE_CHECK(at_corner >= 90);
+  RATE_CHECK(add <= 10);
 }
 
 TEST_CASE("every robustness result is in trace.json and the Markdown report", "[trace][robust][report]") {
