@@ -13,6 +13,10 @@ option(GRANUM_BUILD_TESTS "Build the test suite" ON)
 option(GRANUM_BUILD_BENCHMARKS "Build benchmarks" ON)
 option(GRANUM_WERROR "Treat warnings in Granum's own code as errors" OFF)
 option(GRANUM_SANITIZE "Build with AddressSanitizer + UBSan" OFF)
+# -march=native: the kernels use this CPU's vector units and FMA (+5-10 % on the drum benchmark, docs/performance.md).
+# Binaries then run only on CPUs like this one, and results differ in the last bits from a portable build (FMA
+# contraction); a given build stays bit-for-bit deterministic for any thread count.
+option(GRANUM_NATIVE "Optimise for the build machine's CPU (-march=native)" OFF)
 
 include(GNUInstallDirs)
 set(GRANUM_PLUGIN_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/granum/plugins")
@@ -55,6 +59,9 @@ endif()
 if(GRANUM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(GRANUM_NATIVE)
+  add_compile_options(-march=native)
 endif()
 
 add_subdirectory(framework)

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+
+#include <malloc.h>
 #include <memory>
 #include <random>
 #include <string>
@@ -30,6 +32,17 @@ inline long peak_rss_kib() {
   while (std::getline(f, line))
     if (line.rfind("VmHWM:", 0) == 0) return std::stol(line.substr(6));
   return -1;
+}
+
+// Starts a new peak-RSS measurement: returns the heap's free pages to the system (malloc_trim) and resets VmHWM to
+// the current RSS (Linux >= 4.0: "5" to /proc/self/clear_refs). Without it, a simulation's peak would include what
+// an earlier simulation of the same process (the settling run) left in the allocator. False if the reset failed.
+inline bool reset_peak_rss() {
+  malloc_trim(0);
+  std::ofstream f("/proc/self/clear_refs");
+  f << "5";
+  f.close();
+  return static_cast<bool>(f);
 }
 
 inline long current_rss_kib() {

@@ -5,7 +5,7 @@
 // thread count, which then runs `--warm` untimed steps (contact history builds up) and `--steps` timed steps.
 // Prints sphere-steps/s, contacts per sphere (sphere-sphere + wall, touching, per sphere) and peak RSS per sphere,
 // plus one JSON line per configuration (prefix "JSON ").
-//   drum_spheres [--sizes 10000,60000] [--threads 1,2] [--steps 20000] [--settle-steps 5000] [--warm 200]
+//   drum_spheres [--sizes 10000,60000] [--threads 1,2] [--steps 20000] [--settle-steps 5000] [--warm 200] [--chunk 2048]
 #include <chrono>
 #include <cstdio>
 #include <sstream>
@@ -50,10 +50,12 @@ int main(int argc, char** argv) {
   const long settle = std::stol(arg_value(argc, argv, "--settle-steps", "5000"));
   const long warm = std::stol(arg_value(argc, argv, "--warm", "200"));
   const Real dt_settle = std::stod(arg_value(argc, argv, "--dt-settle", "2e-5"));
+  const int chunk = std::stoi(arg_value(argc, argv, "--chunk", "2048"));  // contact slots per batch
   const Real r = 1.75e-3;
   const long rss_empty = current_rss_kib();  // the process before any simulation (libraries, runtime)
   for (long n : sizes) {
     DrumSpec d;
+    d.contact_chunk = chunk;
     d.length = n > 20000 ? 0.050 * static_cast<Real>(n) / 10000.0 : 0.050;
     // settle once (1 thread: deterministic, and on a shared machine the cheapest), untimed
     Snapshot snap;
@@ -76,6 +78,8 @@ int main(int argc, char** argv) {
       snap.time = sim.time();
     }
     for (long th : threads) {
+      // this simulation's own peak: the settling run and earlier thread counts are gone, their pages returned
+      const bool peak_reset = reset_peak_rss();
       DrumSpec dr = d;
       dr.threads = static_cast<int>(th);
       Simulation sim(drum_setup(dr, {sphere(r)}));
@@ -105,14 +109,14 @@ int main(int argc, char** argv) {
       const double mean_contacts = contacts / static_cast<double>(std::max(1L, samples));
       const long hwm = peak_rss_kib();
       const double bytes_per_sphere = 1024.0 * static_cast<double>(hwm) / static_cast<double>(ns);
-      // peak RSS above the empty process (the settling simulation of the same size counts in the peak too)
+      // peak RSS above the empty process (with peak_reset false, the settling simulation counts in the peak too)
       const double incr_per_sphere = 1024.0 * static_cast<double>(hwm - rss_empty) / static_cast<double>(ns);
       const unsigned long long hash = state_hash(sim.state());
       std::printf("drum_spheres n=%zu length=%.3f m threads=%ld steps=%ld: %.3f s, %.3e sphere-steps/s, "
                   "%.2f contacts/sphere (%.0f touching contacts mean), %lld rebuilds, peak RSS %.0f B/sphere "
-                  "(%.0f B/sphere above the empty process), state hash %016llx\n",
+                  "(%.0f B/sphere above the empty process%s), state hash %016llx\n",
                   ns, d.length, th, steps, el, rate, cps, mean_contacts, sim.n_rebuilds() - reb0, bytes_per_sphere,
-                  incr_per_sphere, hash);
+                  incr_per_sphere, peak_reset ? "" : "; peak not reset: includes the settling run", hash);
       {  // the engine's arrays by item (vector capacities), bytes per sphere
         std::size_t total = 0;
         std::printf("  engine arrays per sphere:");

@@ -13,7 +13,7 @@ inline bool isotropic(const Vec3& I) { return I.x() == I.y() && I.y() == I.z(); 
 // The half angle h = |w| dt / 2 of a DEM step is tiny (|w| dt ~ 1e-4): below h = 1e-2 sin(h)/|w| and cos(h) come
 // from their Taylor series in h^2 (truncation error < h^8 / 362880 ~ 3e-22, i.e. exact to round-off), which needs
 // neither a square root nor trigonometric calls. Larger angles take the closed form.
-inline void advance(Quat& q, const Vec3& w, Real dt) {
+[[gnu::always_inline]] inline void advance(Quat& q, const Vec3& w, Real dt) {
   const Real w2 = w.squaredNorm();
   if (w2 > 0) {
     const Real h2 = 0.25 * w2 * dt * dt;
@@ -37,13 +37,32 @@ inline void advance(Quat& q, const Vec3& w, Real dt) {
   else q.normalize();
 }
 
+// The per-body functions, inlined into the integrator loops (out-of-line calls serialised the bodies' independent
+// dependency chains: ~12 % of a drum step); the exported functions below wrap them.
+[[gnu::always_inline]] inline Vec3 omega_of(const Quat& q, const Vec3& I, const Vec3& L) {
+  if (isotropic(I)) return L / I.x();
+  const Mat3 R = q.toRotationMatrix();
+  return R * (R.transpose() * L).cwiseQuotient(I);
+}
+
+[[gnu::always_inline]] inline Vec3 rotate(Quat& q, const Vec3& I, const Vec3& L, Real dt) {
+  if (isotropic(I)) {
+    const Vec3 w = L / I.x();
+    advance(q, w, dt);
+    return w;
+  }
+  // Midpoint rule: omega at the orientation half a step ahead, then the full step from q.
+  const Vec3 w0 = omega_of(q, I, L);
+  Quat qh = q;
+  advance(qh, w0, 0.5 * dt);
+  const Vec3 wh = omega_of(qh, I, L);
+  advance(q, wh, dt);
+  return omega_of(q, I, L);
+}
+
 }  // namespace
 
-Vec3 body_omega(const Quat& q, const Vec3& inertia, const Vec3& L) {
-  if (isotropic(inertia)) return L / inertia.x();
-  const Mat3 R = q.toRotationMatrix();
-  return R * (R.transpose() * L).cwiseQuotient(inertia);
-}
+Vec3 body_omega(const Quat& q, const Vec3& inertia, const Vec3& L) { return omega_of(q, inertia, L); }
 
 Vec3 body_angular_momentum(const Quat& q, const Vec3& inertia, const Vec3& omega) {
   if (isotropic(inertia)) return omega * inertia.x();
@@ -51,54 +70,35 @@ Vec3 body_angular_momentum(const Quat& q, const Vec3& inertia, const Vec3& omega
   return R * (R.transpose() * omega).cwiseProduct(inertia);
 }
 
-Vec3 rotate_body(Quat& q, const Vec3& inertia, const Vec3& L, Real dt) {
-  if (isotropic(inertia)) {
-    const Vec3 w = L / inertia.x();
-    advance(q, w, dt);
-    return w;
-  }
-  // Midpoint rule: omega at the orientation half a step ahead, then the full step from q.
-  const Vec3 w0 = body_omega(q, inertia, L);
-  Quat qh = q;
-  advance(qh, w0, 0.5 * dt);
-  const Vec3 wh = body_omega(qh, inertia, L);
-  advance(q, wh, dt);
-  return body_omega(q, inertia, L);
-}
+Vec3 rotate_body(Quat& q, const Vec3& inertia, const Vec3& L, Real dt) { return rotate(q, inertia, L, dt); }
 
-void EulerIntegrator::pre_force(BodyArrays&, Real) const {}
+void EulerIntegrator::pre_force(BodyArrays&, Real, std::size_t, std::size_t) const {}
 
-void EulerIntegrator::post_force(BodyArrays& b, Real dt) const {
-  const std::size_t n = b.size();
-#pragma omp parallel for schedule(static) if (n >= 2048)
-  for (std::size_t i = 0; i < n; ++i) {
+void EulerIntegrator::post_force(BodyArrays& b, Real dt, std::size_t begin, std::size_t end) const {
+  for (std::size_t i = begin; i < end; ++i) {
     b.v[i] += b.force[i] * (dt / b.mass[i]);
     b.x[i] += b.v[i] * dt;
     b.L[i] += b.torque[i] * dt;
-    b.omega[i] = rotate_body(b.q[i], b.inertia[i], b.L[i], dt);
+    b.omega[i] = rotate(b.q[i], b.inertia[i], b.L[i], dt);
   }
 }
 
-void VelocityVerletIntegrator::pre_force(BodyArrays& b, Real dt) const {
-  const std::size_t n = b.size();
+void VelocityVerletIntegrator::pre_force(BodyArrays& b, Real dt, std::size_t begin, std::size_t end) const {
   const Real h = 0.5 * dt;
-#pragma omp parallel for schedule(static) if (n >= 2048)
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = begin; i < end; ++i) {
     b.v[i] += b.force[i] * (h / b.mass[i]);
     b.x[i] += b.v[i] * dt;
     b.L[i] += b.torque[i] * h;
-    b.omega[i] = rotate_body(b.q[i], b.inertia[i], b.L[i], dt);
+    b.omega[i] = rotate(b.q[i], b.inertia[i], b.L[i], dt);
   }
 }
 
-void VelocityVerletIntegrator::post_force(BodyArrays& b, Real dt) const {
-  const std::size_t n = b.size();
+void VelocityVerletIntegrator::post_force(BodyArrays& b, Real dt, std::size_t begin, std::size_t end) const {
   const Real h = 0.5 * dt;
-#pragma omp parallel for schedule(static) if (n >= 2048)
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = begin; i < end; ++i) {
     b.v[i] += b.force[i] * (h / b.mass[i]);
     b.L[i] += b.torque[i] * h;
-    b.omega[i] = body_omega(b.q[i], b.inertia[i], b.L[i]);
+    b.omega[i] = omega_of(b.q[i], b.inertia[i], b.L[i]);
   }
 }
 

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <utility>
 #include <random>
 #include <unordered_map>
 
@@ -97,14 +98,11 @@ void Simulation::Impl::compute_time_step() {
 
 // ------------------------------------------------------------------------------------------------ state
 
-void Simulation::Impl::update_spheres(bool measure) {
-  auto& b = st.bodies;
+Real Simulation::Impl::update_sphere_range(std::size_t k0, std::size_t k1, bool measure) {
+  const auto& b = st.bodies;
   auto& sp = st.spheres;
-  const std::size_t nb = b.size();
-  measure = measure && !need_rebuild && x_build.size() == sp.size();
   Real m2 = 0;
-#pragma omp parallel for schedule(static) num_threads(nt(nb)) reduction(max : m2)
-  for (std::size_t k = 0; k < nb; ++k) {
+  for (std::size_t k = k0; k < k1; ++k) {
     const Index f = b.first_sphere[k], n = b.n_spheres[k];
     const std::size_t f0 = static_cast<std::size_t>(f);
     if (n == 1 && lone[f0]) {
@@ -118,6 +116,18 @@ void Simulation::Impl::update_spheres(bool measure) {
       sp.x[ii] = b.x[k] + R * sp.offset[ii];
       if (measure) m2 = std::max(m2, (sp.x[ii] - x_build[ii]).squaredNorm());
     }
+  }
+  return m2;
+}
+
+void Simulation::Impl::update_spheres(bool measure) {
+  const std::size_t nb = st.bodies.size();
+  measure = measure && can_measure();
+  Real m2 = 0;
+#pragma omp parallel num_threads(nt(nb)) reduction(max : m2)
+  {
+    const auto [k0, k1] = thread_range(nb);
+    m2 = update_sphere_range(k0, k1, measure);
   }
   disp2 = m2;
   disp_valid = measure;
@@ -149,94 +159,113 @@ bool Simulation::Impl::check_rebuild() {
 }
 
 void Simulation::Impl::rebuild() {
+  rebuild_bin();
+#pragma omp parallel num_threads(nt(st.spheres.size()))
+  rebuild_pairs();
+  rebuild_merge();
+}
+
+void Simulation::Impl::rebuild_bin() {
   const auto& sp = st.spheres;
   const std::size_t n = sp.size();
-  std::vector<Index> npi, npj;
-  if (n > 1) {
-    Vec3 lo = sp.x[0], hi = sp.x[0];
-    for (std::size_t i = 1; i < n; ++i) {
-      lo = lo.cwiseMin(sp.x[i]);
-      hi = hi.cwiseMax(sp.x[i]);
-    }
-    // A non-finite position would make the grid meaningless: the health check names the body (and throws).
-    if (!(hi - lo).allFinite()) maybe_check(true);
-    // The grid spans at most the domain of the instability check: a body that escaped (until the next check
-    // reports it) falls into a boundary cell instead of stretching the grid over metres (exact distances are still
-    // tested, so nothing spurious touches).
-    if (domain_lo.allFinite() && domain_hi.allFinite()) {
-      lo = lo.cwiseMax(domain_lo);
-      hi = hi.cwiseMin(domain_hi).cwiseMax(lo);
-    }
-    // Cells grow until the grid has at most ~8 cells per sphere; counted in floating point, so a body far away
-    // (about to be reported as out of the domain) cannot overflow the integer cell counts.
-    Real c = cell;
-    int dims[3];
-    for (;;) {
-      Real total = 1;
-      for (int k = 0; k < 3; ++k) total *= std::floor((hi[k] - lo[k]) / c) + 1;
-      if (total <= static_cast<Real>(8 * n + 64)) break;
-      c *= std::max<Real>(1.25, std::cbrt(total / static_cast<Real>(8 * n + 64)));
-    }
-    for (int k = 0; k < 3; ++k) dims[k] = static_cast<int>((hi[k] - lo[k]) / c) + 1;
-    const std::size_t nc = static_cast<std::size_t>(dims[0]) * dims[1] * dims[2];
-    sphere_cell.resize(n);
-    cell_start.assign(nc + 1, 0);
-    for (std::size_t i = 0; i < n; ++i) {
-      int ix[3];
-      for (int k = 0; k < 3; ++k)
-        ix[k] = static_cast<int>(std::clamp<Real>(std::floor((sp.x[i][k] - lo[k]) / c), 0, dims[k] - 1));
-      const Index cid = static_cast<Index>((static_cast<std::size_t>(ix[0]) * dims[1] + ix[1]) * dims[2] + ix[2]);
-      sphere_cell[i] = cid;
-      ++cell_start[static_cast<std::size_t>(cid) + 1];
-    }
-    for (std::size_t k = 0; k < nc; ++k) cell_start[k + 1] += cell_start[k];
-    cell_items.resize(n);
-    {
-      std::vector<Index> fill(cell_start.begin(), cell_start.end() - 1);
-      for (std::size_t i = 0; i < n; ++i) cell_items[static_cast<std::size_t>(fill[static_cast<std::size_t>(sphere_cell[i])]++)] = static_cast<Index>(i);
-    }
-    // pairs, found from the lower sphere index, in blocks of consecutive i (deterministic concatenation)
-    const std::size_t nblocks = std::max<std::size_t>(1, std::min<std::size_t>(n / 256 + 1, 64 * static_cast<std::size_t>(threads)));
-    block_pairs.resize(nblocks);
-    const std::size_t per = (n + nblocks - 1) / nblocks;
-#pragma omp parallel for schedule(dynamic) num_threads(nt(n))
-    for (std::size_t bk = 0; bk < nblocks; ++bk) {
-      auto& out = block_pairs[bk];
-      out.clear();
-      std::vector<Index> js;
-      const std::size_t i0 = bk * per, i1 = std::min(n, i0 + per);
-      for (std::size_t i = i0; i < i1; ++i) {
-        const Index cid = sphere_cell[i];
-        const int cz = cid % dims[2], cy = (cid / dims[2]) % dims[1], cx = cid / (dims[2] * dims[1]);
-        const Vec3 xi = sp.x[i];
-        const Real ri = sp.radius[i];
-        const Index bi = sp.body[i];
-        js.clear();
-        for (int ax = std::max(cx - 1, 0); ax <= std::min(cx + 1, dims[0] - 1); ++ax)
-          for (int ay = std::max(cy - 1, 0); ay <= std::min(cy + 1, dims[1] - 1); ++ay)
-            for (int az = std::max(cz - 1, 0); az <= std::min(cz + 1, dims[2] - 1); ++az) {
-              const std::size_t cc = (static_cast<std::size_t>(ax) * dims[1] + ay) * dims[2] + az;
-              for (Index q = cell_start[cc]; q < cell_start[cc + 1]; ++q) {
-                const Index j = cell_items[static_cast<std::size_t>(q)];
-                if (j <= static_cast<Index>(i) || sp.body[static_cast<std::size_t>(j)] == bi) continue;
-                const Real cut = ri + sp.radius[static_cast<std::size_t>(j)] + skin;
-                if ((sp.x[static_cast<std::size_t>(j)] - xi).squaredNorm() < cut * cut) js.push_back(j);
-              }
+  pair_blocks = 0;
+  if (n <= 1) return;
+  Vec3 lo = sp.x[0], hi = sp.x[0];
+  for (std::size_t i = 1; i < n; ++i) {
+    lo = lo.cwiseMin(sp.x[i]);
+    hi = hi.cwiseMax(sp.x[i]);
+  }
+  // A non-finite position would make the grid meaningless: the health check names the body (and throws).
+  if (!(hi - lo).allFinite()) maybe_check(true);
+  // The grid spans at most the domain of the instability check: a body that escaped (until the next check
+  // reports it) falls into a boundary cell instead of stretching the grid over metres (exact distances are still
+  // tested, so nothing spurious touches).
+  if (domain_lo.allFinite() && domain_hi.allFinite()) {
+    lo = lo.cwiseMax(domain_lo);
+    hi = hi.cwiseMin(domain_hi).cwiseMax(lo);
+  }
+  // Cells grow until the grid has at most ~8 cells per sphere; counted in floating point, so a body far away
+  // (about to be reported as out of the domain) cannot overflow the integer cell counts.
+  Real c = cell;
+  int* dims = grid_dims;
+  for (;;) {
+    Real total = 1;
+    for (int k = 0; k < 3; ++k) total *= std::floor((hi[k] - lo[k]) / c) + 1;
+    if (total <= static_cast<Real>(8 * n + 64)) break;
+    c *= std::max<Real>(1.25, std::cbrt(total / static_cast<Real>(8 * n + 64)));
+  }
+  for (int k = 0; k < 3; ++k) dims[k] = static_cast<int>((hi[k] - lo[k]) / c) + 1;
+  const std::size_t nc = static_cast<std::size_t>(dims[0]) * dims[1] * dims[2];
+  sphere_cell.resize(n);
+  cell_start.assign(nc + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    int ix[3];
+    for (int k = 0; k < 3; ++k)
+      ix[k] = static_cast<int>(std::clamp<Real>(std::floor((sp.x[i][k] - lo[k]) / c), 0, dims[k] - 1));
+    const Index cid = static_cast<Index>((static_cast<std::size_t>(ix[0]) * dims[1] + ix[1]) * dims[2] + ix[2]);
+    sphere_cell[i] = cid;
+    ++cell_start[static_cast<std::size_t>(cid) + 1];
+  }
+  for (std::size_t k = 0; k < nc; ++k) cell_start[k + 1] += cell_start[k];
+  cell_items.resize(n);
+  {
+    std::vector<Index> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) cell_items[static_cast<std::size_t>(fill[static_cast<std::size_t>(sphere_cell[i])]++)] = static_cast<Index>(i);
+  }
+  // pairs, found from the lower sphere index, in blocks of consecutive i (deterministic concatenation)
+  pair_blocks = std::max<std::size_t>(1, std::min<std::size_t>(n / 256 + 1, 64 * static_cast<std::size_t>(threads)));
+  block_pairs.resize(pair_blocks);
+  pair_block_size = (n + pair_blocks - 1) / pair_blocks;
+}
+
+void Simulation::Impl::rebuild_pairs() {
+  const auto& sp = st.spheres;
+  const std::size_t n = sp.size();
+  const int* dims = grid_dims;
+#pragma omp for schedule(dynamic)
+  for (std::size_t bk = 0; bk < pair_blocks; ++bk) {
+    auto& out = block_pairs[bk];
+    out.clear();
+    std::vector<Index> js;
+    const std::size_t i0 = bk * pair_block_size, i1 = std::min(n, i0 + pair_block_size);
+    for (std::size_t i = i0; i < i1; ++i) {
+      const Index cid = sphere_cell[i];
+      const int cz = cid % dims[2], cy = (cid / dims[2]) % dims[1], cx = cid / (dims[2] * dims[1]);
+      const Vec3 xi = sp.x[i];
+      const Real ri = sp.radius[i];
+      const Index bi = sp.body[i];
+      js.clear();
+      for (int ax = std::max(cx - 1, 0); ax <= std::min(cx + 1, dims[0] - 1); ++ax)
+        for (int ay = std::max(cy - 1, 0); ay <= std::min(cy + 1, dims[1] - 1); ++ay)
+          for (int az = std::max(cz - 1, 0); az <= std::min(cz + 1, dims[2] - 1); ++az) {
+            const std::size_t cc = (static_cast<std::size_t>(ax) * dims[1] + ay) * dims[2] + az;
+            for (Index q = cell_start[cc]; q < cell_start[cc + 1]; ++q) {
+              const Index j = cell_items[static_cast<std::size_t>(q)];
+              if (j <= static_cast<Index>(i) || sp.body[static_cast<std::size_t>(j)] == bi) continue;
+              const Real cut = ri + sp.radius[static_cast<std::size_t>(j)] + skin;
+              if ((sp.x[static_cast<std::size_t>(j)] - xi).squaredNorm() < cut * cut) js.push_back(j);
             }
-        std::sort(js.begin(), js.end());
-        for (Index j : js) out.emplace_back(static_cast<Index>(i), j);
-      }
+          }
+      std::sort(js.begin(), js.end());
+      for (Index j : js) out.emplace_back(static_cast<Index>(i), j);
     }
+  }
+}
+
+void Simulation::Impl::rebuild_merge() {
+  const auto& sp = st.spheres;
+  std::vector<Index> npi, npj;
+  {
     std::size_t total = 0;
-    for (auto& b : block_pairs) total += b.size();
+    for (std::size_t bk = 0; bk < pair_blocks; ++bk) total += block_pairs[bk].size();
     npi.reserve(total);
     npj.reserve(total);
-    for (auto& b : block_pairs) {
-      for (auto& pr : b) {
+    for (std::size_t bk = 0; bk < pair_blocks; ++bk) {
+      for (auto& pr : block_pairs[bk]) {
         npi.push_back(pr.first);
         npj.push_back(pr.second);
       }
-      std::vector<std::pair<Index, Index>>().swap(b);  // release: lowers the peak memory of the next rebuild
+      std::vector<std::pair<Index, Index>>().swap(block_pairs[bk]);  // release: lowers the peak memory of the next rebuild
     }
   }
   // wall candidates
@@ -293,6 +322,7 @@ void Simulation::Impl::rebuild() {
   x_build = sp.x;
   std::fill(wall_travel.begin(), wall_travel.end(), 0.0);
   need_rebuild = false;
+  disp_valid = false;  // displacements count from this build now
   ++n_rebuilds;
 }
 
@@ -321,6 +351,23 @@ void Simulation::Impl::build_csr() {
 
 // ------------------------------------------------------------------------------------------------ forces
 
+void Simulation::Impl::evaluate_walls(std::size_t w0, std::size_t w1, Scratch& sc) {
+  for (std::size_t g = 0; g < wall_ptrs.size(); ++g) {
+    const std::size_t gb = wall_begin[g], ge = wall_begin[g + 1];
+    const std::size_t a = std::max(w0, gb), e = std::min(w1, ge);
+    if (a >= e) continue;
+    // whole spheres: widen [a, e) to the first and last candidate of its end spheres (within this wall's group)
+    std::size_t lo = a, hi = e;
+    while (lo > gb && wc[lo].sphere == wc[lo - 1].sphere) --lo;
+    while (hi < ge && wc[hi].sphere == wc[hi - 1].sphere) ++hi;
+    if (sc.geom.size() < hi - lo) sc.geom.resize(hi - lo);  // grows once; no allocation in the steady state
+    wall_ptrs[g]->evaluate(st.spheres, std::span<const WallCandidate>(wc.data() + lo, hi - lo),
+                           std::span<WallContactGeom>(sc.geom.data(), hi - lo));
+    std::copy(sc.geom.begin() + static_cast<std::ptrdiff_t>(a - lo), sc.geom.begin() + static_cast<std::ptrdiff_t>(e - lo),
+              wg.begin() + static_cast<std::ptrdiff_t>(a));
+  }
+}
+
 void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const StepContext& ctx, Real& energy) {
   energy = 0;
   const std::size_t begin = chunk_id << chunk_shift, end = std::min(nslots(), (chunk_id + 1) << chunk_shift);
@@ -330,6 +377,7 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
   const auto& b = st.bodies;
   const std::size_t np = P();
   const std::size_t h = static_cast<std::size_t>(H);
+  if (end > np) evaluate_walls(std::max(begin, np) - np, end - np, sc);
   std::size_t n = 0;
   for (std::size_t k = begin; k < end; ++k) {
     ContactIn& c = sc.in[n];
@@ -448,55 +496,75 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
   energy = e;
 }
 
-void Simulation::Impl::compute_forces(Real t_force) {
-  for (auto& w : s.walls) w->set_time(t_force);
-  if (check_rebuild()) rebuild();
-  auto& sp = st.spheres;
-  auto& b = st.bodies;
-  // exact wall geometry, in pieces cut at sphere boundaries
-  for (std::size_t w = 0; w < wall_ptrs.size(); ++w) {
-    const std::size_t wb = wall_begin[w], we = wall_begin[w + 1];
-    if (we == wb) continue;
-    const std::size_t pieces = std::max<std::size_t>(1, std::min<std::size_t>(static_cast<std::size_t>(threads) * 4, (we - wb) / 512 + 1));
-    std::vector<std::size_t>& cut = wall_cut;
-    cut.resize(pieces + 1);
-    cut[0] = wb;
-    cut[pieces] = we;
-    for (std::size_t q = 1; q < pieces; ++q) {
-      std::size_t c = wb + (we - wb) * q / pieces;
-      c = std::max(c, cut[q - 1]);
-      while (c < we && c > wb && wc[c].sphere == wc[c - 1].sphere) ++c;
-      cut[q] = c;
+int Simulation::Impl::team() const {
+  // Small systems run serially: a team costs more than their work.
+  return st.spheres.size() >= static_cast<std::size_t>(chunk) / 2 || nslots() > static_cast<std::size_t>(chunk) ? threads
+                                                                                                               : 1;
+}
+
+void Simulation::Impl::prepare_force_pass() {
+  const std::size_t cs = static_cast<std::size_t>(chunk);
+  n_chunks = (nslots() + cs - 1) / cs;
+  chunk_energy.resize(n_chunks);
+  if (chunk_out.size() < n_chunks) chunk_out.resize(n_chunks);
+}
+
+void Simulation::Impl::forces_in_region(const StepContext& ctx) {
+  // The serial parts run on the master thread (`master` + barrier, not `single`): they allocate the new lists, and
+  // glibc gives each thread its own arena, so allocating them on whichever thread came first scattered the lists
+  // over two arenas (measured: 2-thread peak RSS 1327 instead of 1037 B/sphere at 60 000 spheres).
+#pragma omp master
+  {
+    if (pending_disp) {
+      disp2 = *std::max_element(thread_m2.begin(), thread_m2.end());
+      disp_valid = pending_disp_valid;
+      pending_disp = false;
     }
-    const Wall* wall = wall_ptrs[w];
-#pragma omp parallel for schedule(static) num_threads(nt(we - wb))
-    for (std::size_t q = 0; q < pieces; ++q) {
-      if (cut[q + 1] > cut[q])
-        wall->evaluate(sp, std::span<const WallCandidate>(wc.data() + cut[q], cut[q + 1] - cut[q]),
-                       std::span<WallContactGeom>(wg.data() + cut[q], cut[q + 1] - cut[q]));
+    try {
+      rebuild_now = check_rebuild();
+      if (rebuild_now) rebuild_bin();
+      else prepare_force_pass();
+    } catch (...) {
+      region_error = std::current_exception();
     }
   }
+#pragma omp barrier
+  if (region_error) return;
+  if (rebuild_now) {
+    rebuild_pairs();
+#pragma omp master
+    {
+      try {
+        rebuild_merge();
+        prepare_force_pass();
+      } catch (...) {
+        region_error = std::current_exception();
+      }
+    }
+#pragma omp barrier
+    if (region_error) return;
+  }
   // contacts in chunks
-  const StepContext ctx{dt, t_force, step};
-  const std::size_t ns = nslots();
-  const std::size_t cs = static_cast<std::size_t>(chunk);
-  const std::size_t nchunks = (ns + cs - 1) / cs;
-  chunk_energy.resize(nchunks);
-  if (chunk_out.size() < nchunks) chunk_out.resize(nchunks);
-#pragma omp parallel for schedule(dynamic) num_threads(nchunks > 1 ? threads : 1)
-  for (std::size_t c = 0; c < nchunks; ++c)
+#pragma omp for schedule(dynamic)
+  for (std::size_t c = 0; c < n_chunks; ++c)
     process_chunk(c, scratch[static_cast<std::size_t>(thread_id())], ctx, chunk_energy[c]);
   // in chunk order, so the sum does not depend on which thread took which chunk
-  elastic_energy = 0;
-  for (Real e : chunk_energy) elastic_energy += e;
+#pragma omp single nowait
+  {
+    elastic_energy = 0;
+    for (Real e : chunk_energy) elastic_energy += e;
+  }
+}
+
+void Simulation::Impl::reduce_bodies(std::size_t b0, std::size_t b1, long long& pp, long long& pw) {
   // fixed-order reduction, fused over bodies: each sphere sums its CSR list in order (F, torque), then its body sums
   // its spheres in order (F + m g, T + (x_s - x_com) x F_s). The same sums in the same order as two separate passes.
+  auto& sp = st.spheres;
+  auto& b = st.bodies;
   const std::size_t np = P();
-  const std::size_t nb = b.size();
   const Vec3 g = s.gravity;
   long long cpp = 0, cpw = 0;
-#pragma omp parallel for schedule(static) num_threads(nt(nb)) reduction(+ : cpp, cpw)
-  for (std::size_t kb = 0; kb < nb; ++kb) {
+  for (std::size_t kb = b0; kb < b1; ++kb) {
     const std::size_t f = static_cast<std::size_t>(b.first_sphere[kb]), fe = f + static_cast<std::size_t>(b.n_spheres[kb]);
     Vec3 FB = b.mass[kb] * g, TB = Vec3::Zero();
     for (std::size_t i = f; i < fe; ++i) {
@@ -524,8 +592,79 @@ void Simulation::Impl::compute_forces(Real t_force) {
     b.force[kb] = FB;
     b.torque[kb] = TB;
   }
-  n_pp = cpp;
-  n_pw = cpw;
+  pp = cpp;
+  pw = cpw;
+}
+
+void Simulation::Impl::compute_forces(Real t_force) {
+  for (auto& w : s.walls) w->set_time(t_force);
+  const StepContext ctx{dt, t_force, step};
+  const std::size_t nb = st.bodies.size();
+  region_error = nullptr;
+  const int nteam = team();
+  std::fill(thread_cpp.begin(), thread_cpp.end(), 0);
+  std::fill(thread_cpw.begin(), thread_cpw.end(), 0);
+#pragma omp parallel num_threads(nteam)
+  {
+    forces_in_region(ctx);
+    if (!region_error) {
+      const auto [b0, b1] = thread_range(nb);
+      const std::size_t t = static_cast<std::size_t>(thread_id());
+      reduce_bodies(b0, b1, thread_cpp[t], thread_cpw[t]);
+    }
+  }
+  if (region_error) std::rethrow_exception(std::exchange(region_error, nullptr));
+  n_pp = n_pw = 0;
+  for (std::size_t t = 0; t < thread_cpp.size(); ++t) {
+    n_pp += thread_cpp[t];
+    n_pw += thread_cpw[t];
+  }
+}
+
+void Simulation::Impl::advance(Real t_force) {
+  for (auto& w : s.walls) w->set_time(t_force);
+  const StepContext ctx{dt, t_force, step};
+  BodyArrays& b = st.bodies;
+  const std::size_t nb = b.size();
+  const Integrator& integ = *s.integrator;
+  region_error = nullptr;
+  // Second order: bodies drift before the force, whose rebuild check uses the displacement measured right there.
+  // First order: they drift after it; the displacement measured then serves the next step's check.
+  const bool measure_before = second_order && can_measure();
+  pending_disp = second_order;
+  pending_disp_valid = measure_before;
+  const int nteam = team();
+  std::fill(thread_m2.begin(), thread_m2.end(), 0.0);
+  std::fill(thread_cpp.begin(), thread_cpp.end(), 0);
+  std::fill(thread_cpw.begin(), thread_cpw.end(), 0);
+#pragma omp parallel num_threads(nteam)
+  {
+    const auto [b0, b1] = thread_range(nb);
+    const std::size_t t = static_cast<std::size_t>(thread_id());
+    integ.pre_force(b, dt, b0, b1);
+    if (second_order) {
+      thread_m2[t] = update_sphere_range(b0, b1, measure_before);
+      // the displacement is combined by the rebuild check's `single` (pending_disp): one barrier fewer
+#pragma omp barrier
+    }
+    forces_in_region(ctx);
+    if (!region_error) {
+      reduce_bodies(b0, b1, thread_cpp[t], thread_cpw[t]);
+      integ.post_force(b, dt, b0, b1);
+      // first order: the drift was in post_force; can_measure() is true here (the force pass has rebuilt if needed)
+      if (!second_order) thread_m2[t] = update_sphere_range(b0, b1, true);
+    }
+  }
+  if (region_error) std::rethrow_exception(std::exchange(region_error, nullptr));
+  if (!second_order) {
+    disp2 = *std::max_element(thread_m2.begin(), thread_m2.end());
+    disp_valid = true;
+  }
+  n_pp = n_pw = 0;
+  for (std::size_t t = 0; t < thread_cpp.size(); ++t) {
+    n_pp += thread_cpp[t];
+    n_pw += thread_cpw[t];
+  }
 }
 
 void Simulation::Impl::fill_view() const {
@@ -623,6 +762,9 @@ Simulation::Simulation(SimulationSetup setup) : p_(std::make_unique<Impl>()) {
   for (std::size_t k = 0; k < s.observers.size(); ++k)
     if (s.observer_names[k].empty()) s.observer_names[k] = "observer" + std::to_string(k);
   m.scratch.resize(static_cast<std::size_t>(std::max(1, m.threads)));
+  m.thread_m2.assign(m.scratch.size(), 0.0);
+  m.thread_cpp.assign(m.scratch.size(), 0);
+  m.thread_cpw.assign(m.scratch.size(), 0);
   for (auto& sc : m.scratch) {
     sc.in.resize(static_cast<std::size_t>(m.chunk));
     sc.out.resize(static_cast<std::size_t>(m.chunk));
@@ -722,13 +864,7 @@ void Simulation::step() {
     m.update_spheres();
     m.compute_forces(m.time);
   }
-  ThreadGuard guard(m.nt(m.st.bodies.size()));
-  m.s.integrator->pre_force(m.st.bodies, m.dt);
-  const Real t_force = m.second_order ? m.time + m.dt : m.time;
-  m.update_spheres(true);
-  m.compute_forces(t_force);
-  m.s.integrator->post_force(m.st.bodies, m.dt);
-  m.update_spheres();
+  m.advance(m.second_order ? m.time + m.dt : m.time);
   m.time += m.dt;
   ++m.step;
   for (auto& w : m.s.walls) w->set_time(m.time);

@@ -6,9 +6,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <random>
 #include <unordered_map>
+#include <utility>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -25,6 +27,7 @@ struct Scratch {
   std::vector<ContactOut> out;
   std::vector<Real> hist;
   std::vector<Index> slot;
+  std::vector<WallContactGeom> geom;  // wall geometry of a chunk's candidates, widened to whole spheres
 };
 
 inline int thread_id() {
@@ -35,25 +38,20 @@ inline int thread_id() {
 #endif
 }
 
-// Sets the OpenMP team size for regions opened by plugins called from here (integrators), restoring it after.
-struct ThreadGuard {
-  int previous = 1;
-  explicit ThreadGuard(int n) {
+inline int team_size() {
 #ifdef _OPENMP
-    previous = omp_get_max_threads();
-    omp_set_num_threads(n);
+  return omp_get_num_threads();
 #else
-    (void)n;
+  return 1;
 #endif
-  }
-  ~ThreadGuard() {
-#ifdef _OPENMP
-    omp_set_num_threads(previous);
-#endif
-  }
-  ThreadGuard(const ThreadGuard&) = delete;
-  ThreadGuard& operator=(const ThreadGuard&) = delete;
-};
+}
+
+// This thread's share [first, second) of n items in a parallel region: a fixed partition by thread number, so the
+// thread that drifts a body also updates its spheres, sums its forces and kicks it (no barrier in between).
+inline std::pair<std::size_t, std::size_t> thread_range(std::size_t n) {
+  const std::size_t t = static_cast<std::size_t>(thread_id()), nt = static_cast<std::size_t>(team_size());
+  return {n * t / nt, n * (t + 1) / nt};
+}
 
 inline bool key_less(Index a0, Index a1, Index b0, Index b1) { return a0 < b0 || (a0 == b0 && a1 < b1); }
 
@@ -100,7 +98,18 @@ struct Simulation::Impl {
     return chunk_out[slot >> chunk_shift][static_cast<std::size_t>(oidx[slot])];
   }
   std::vector<std::uint8_t> touch;  // 1 touching; 0 not touching and history zero; 2 not evaluated since the rebuild
-  std::vector<std::size_t> wall_cut;  // scratch of compute_forces (no allocation in the step loop)
+  // Contact chunks of this force pass (prepare_force_pass).
+  std::size_t n_chunks = 0;
+  // Per-thread partial results of a parallel region, combined in thread order after it.
+  std::vector<Real> thread_m2;
+  std::vector<long long> thread_cpp, thread_cpw;
+  // Shared decisions of a parallel region (written in a `single`, read by every thread after its barrier).
+  bool rebuild_now = false;
+  bool pending_disp = false, pending_disp_valid = false;  // thread_m2 holds this step's displacement, to combine
+  std::exception_ptr region_error;  // an exception thrown in a `single` (cannot leave the region): rethrown after it
+  // Linked-cell grid of the rebuild in progress (rebuild_bin -> rebuild_pairs).
+  int grid_dims[3] = {1, 1, 1};
+  std::size_t pair_blocks = 0, pair_block_size = 0;
   std::vector<Index> csr_start, csr_e;  // csr_e: slot * 2 + role (0: sphere is i, 1: sphere is j)
   std::vector<Real> wall_travel;
   bool need_rebuild = true;
@@ -137,13 +146,32 @@ struct Simulation::Impl {
   void prepare_shapes();
   void compute_time_step();
   // Sphere centres from the bodies. With measure = true it also records the largest squared displacement since the
-  // last neighbour build (fused with the rebuild check of the next compute_forces: one pass, one parallel region).
+  // last neighbour build (fused with the rebuild check of the next force pass: one pass over the spheres).
   void update_spheres(bool measure = false);
+  // The same for bodies [k0, k1) (called by each thread of a region on its range); returns the largest squared
+  // displacement when measuring, else 0.
+  Real update_sphere_range(std::size_t k0, std::size_t k1, bool measure);
+  bool can_measure() const { return !need_rebuild && x_build.size() == st.spheres.size(); }
   Real disp2 = 0;
   bool disp_valid = false;
+  int team() const;  // threads of the step's parallel region
+  // One time step: integration, sphere update, rebuild check, forces, reduction, integration, in ONE parallel region.
+  void advance(Real t_force);
+  // The force pass on its own (before the first second-order step; after a restore), in its own region.
   void compute_forces(Real t_force);
+  // Called by every thread of a region: rebuild check (and rebuild), wall geometry, contacts, elastic energy. On an
+  // exception in the serial part, region_error is set and every thread returns.
+  void forces_in_region(const StepContext& ctx);
+  void prepare_force_pass();             // chunk count of this pass (serial)
+  // Exact wall geometry of wall candidates [w0, w1) into wg (called per contact chunk, from process_chunk).
+  void evaluate_walls(std::size_t w0, std::size_t w1, Scratch& sc);
+  // Body force and torque from the contact outputs for bodies [b0, b1) (fixed summation order); counts contacts.
+  void reduce_bodies(std::size_t b0, std::size_t b1, long long& pp, long long& pw);
   bool check_rebuild();
-  void rebuild();
+  void rebuild();                        // rebuild_bin + rebuild_pairs (own region) + rebuild_merge
+  void rebuild_bin();                    // serial: grid, sphere cells
+  void rebuild_pairs();                  // every thread of a region (or serially outside one): pair search
+  void rebuild_merge();                  // serial: pair list, wall candidates, history carried over, CSR lists
   void build_csr();                      // per-sphere (slot, role) lists from pi, pj, wc (rebuild, restore)
   void define_domain();                  // bounding box of the walls and the bed for the domain check
   void maybe_check(bool force) const;    // the health check when due (or forced), throws SimulationError

@@ -19,15 +19,15 @@ GRANUM_API Vec3 rotate_body(Quat& q, const Vec3& inertia, const Vec3& L, Real dt
 
 class GRANUM_API EulerIntegrator final : public Integrator {
  public:
-  void pre_force(BodyArrays& bodies, Real dt) const override;
-  void post_force(BodyArrays& bodies, Real dt) const override;
+  void pre_force(BodyArrays& bodies, Real dt, std::size_t begin, std::size_t end) const override;
+  void post_force(BodyArrays& bodies, Real dt, std::size_t begin, std::size_t end) const override;
   int order() const override { return 1; }
 };
 
 class GRANUM_API VelocityVerletIntegrator final : public Integrator {
  public:
-  void pre_force(BodyArrays& bodies, Real dt) const override;
-  void post_force(BodyArrays& bodies, Real dt) const override;
+  void pre_force(BodyArrays& bodies, Real dt, std::size_t begin, std::size_t end) const override;
+  void post_force(BodyArrays& bodies, Real dt, std::size_t begin, std::size_t end) const override;
   int order() const override { return 2; }
 };
 
