@@ -62,6 +62,9 @@ if(GRANUM_SANITIZE)
 endif()
 if(GRANUM_NATIVE)
   add_compile_options(-march=native)
+  # GCC 12 reports false -Wmaybe-uninitialized positives inside its own avx512fintrin.h when Eigen's AVX-512 paths
+  # are inlined (GCC bug 105593).
+  target_compile_options(granum_warnings INTERFACE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 endif()
 
 add_subdirectory(framework)
