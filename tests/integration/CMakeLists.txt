@@ -60,4 +60,7 @@ add_test(NAME "integration: simulation-backed trace finds a hidden effect in a t
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/simulation_trace.sh $<TARGET_FILE:granum_cli>
                  ${CMAKE_SOURCE_DIR}/tests/data/trace_sim)
 set_tests_properties("integration: simulation-backed trace finds a hidden effect in a tiny drum (positive, confounded, negative)"
-                     PROPERTIES LABELS "integration;trace" TIMEOUT 1200)
+                     PROPERTIES LABELS "integration;trace" TIMEOUT 1200
+                     # the longest test (103 s Release, 253 s under ASan): start it first, so that the rest of the
+                     # suite runs beside it instead of after it (a clean clone has no cost data for ctest to use)
+                     COST 1000)

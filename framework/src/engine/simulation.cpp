@@ -107,14 +107,14 @@ Real Simulation::Impl::update_sphere_range(std::size_t k0, std::size_t k1, bool 
     const std::size_t f0 = static_cast<std::size_t>(f);
     if (n == 1 && lone[f0]) {
       sp.x[f0] = b.x[k];
-      if (measure) m2 = std::max(m2, (sp.x[f0] - x_build[f0]).squaredNorm());
+      if (measure) m2 = max_keep_nan(m2, (sp.x[f0] - x_build[f0]).squaredNorm());
       continue;
     }
     const Mat3 R = b.q[k].toRotationMatrix();
     for (Index i = f; i < f + n; ++i) {
       const std::size_t ii = static_cast<std::size_t>(i);
       sp.x[ii] = b.x[k] + R * sp.offset[ii];
-      if (measure) m2 = std::max(m2, (sp.x[ii] - x_build[ii]).squaredNorm());
+      if (measure) m2 = max_keep_nan(m2, (sp.x[ii] - x_build[ii]).squaredNorm());
     }
   }
   return m2;
@@ -123,17 +123,32 @@ Real Simulation::Impl::update_sphere_range(std::size_t k0, std::size_t k1, bool 
 void Simulation::Impl::update_spheres(bool measure) {
   const std::size_t nb = st.bodies.size();
   measure = measure && can_measure();
-  Real m2 = 0;
-#pragma omp parallel num_threads(nt(nb)) reduction(max : m2)
+  std::fill(thread_m2.begin(), thread_m2.end(), 0.0);
+#pragma omp parallel num_threads(nt(nb))
   {
     const auto [k0, k1] = thread_range(nb);
-    m2 = update_sphere_range(k0, k1, measure);
+    thread_m2[static_cast<std::size_t>(thread_id())] = update_sphere_range(k0, k1, measure);
   }
-  disp2 = m2;
+  disp2 = max_displacement();
   disp_valid = measure;
 }
 
 // ------------------------------------------------------------------------------------------------ neighbours
+
+bool Simulation::Impl::rebuild_due(Real m2) const {
+  const Real d = std::sqrt(m2);
+  Real wt = 0;
+  for (std::size_t w = 0; w < wall_ptrs.size(); ++w)
+    wt = std::max(wt, wall_travel[w] + wall_ptrs[w]->surface_speed_bound() * dt);
+  // written so that a NaN displacement (a body gone non-finite) is due: the rebuild's grid then meets it and the
+  // health check names the body at once, not at its next scheduled check
+  return !(2.0 * d <= skin && d + wt <= skin);
+}
+
+void Simulation::Impl::record_check() {
+  for (std::size_t w = 0; w < wall_ptrs.size(); ++w) wall_travel[w] += wall_ptrs[w]->surface_speed_bound() * dt;
+  disp_valid = false;
+}
 
 bool Simulation::Impl::check_rebuild() {
   if (need_rebuild) {
@@ -144,18 +159,12 @@ bool Simulation::Impl::check_rebuild() {
   if (!disp_valid) {
     const auto& x = st.spheres.x;
     const std::size_t n = x.size();
-    m2 = 0;
-#pragma omp parallel for schedule(static) reduction(max : m2) num_threads(nt(n))
-    for (std::size_t i = 0; i < n; ++i) m2 = std::max(m2, (x[i] - x_build[i]).squaredNorm());
+    m2 = 0;  // (after a restore only: serial)
+    for (std::size_t i = 0; i < n; ++i) m2 = max_keep_nan(m2, (x[i] - x_build[i]).squaredNorm());
   }
-  disp_valid = false;
-  const Real d = std::sqrt(m2);
-  Real wt = 0;
-  for (std::size_t w = 0; w < wall_ptrs.size(); ++w) {
-    wall_travel[w] += wall_ptrs[w]->surface_speed_bound() * dt;
-    wt = std::max(wt, wall_travel[w]);
-  }
-  return 2.0 * d > skin || d + wt > skin;
+  const bool due = rebuild_due(m2);
+  record_check();
+  return due;
 }
 
 void Simulation::Impl::rebuild() {
@@ -170,13 +179,19 @@ void Simulation::Impl::rebuild_bin() {
   const std::size_t n = sp.size();
   pair_blocks = 0;
   if (n <= 1) return;
-  Vec3 lo = sp.x[0], hi = sp.x[0];
-  for (std::size_t i = 1; i < n; ++i) {
+  Vec3 lo = Vec3::Constant(std::numeric_limits<Real>::infinity()), hi = -lo;
+  bool finite = true;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!sp.x[i].allFinite()) {  // tested per sphere: min/max would silently skip a NaN
+      finite = false;
+      continue;
+    }
     lo = lo.cwiseMin(sp.x[i]);
     hi = hi.cwiseMax(sp.x[i]);
   }
   // A non-finite position would make the grid meaningless: the health check names the body (and throws).
-  if (!(hi - lo).allFinite()) maybe_check(true);
+  if (!finite) maybe_check(true);
+  if (!(hi - lo).allFinite()) lo = hi = Vec3::Zero();  // every position non-finite (the check did not throw)
   // The grid spans at most the domain of the instability check: a body that escaped (until the next check
   // reports it) falls into a boundary cell instead of stretching the grid over metres (exact distances are still
   // tested, so nothing spurious touches).
@@ -200,8 +215,10 @@ void Simulation::Impl::rebuild_bin() {
   cell_start.assign(nc + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
     int ix[3];
-    for (int k = 0; k < 3; ++k)
-      ix[k] = static_cast<int>(std::clamp<Real>(std::floor((sp.x[i][k] - lo[k]) / c), 0, dims[k] - 1));
+    for (int k = 0; k < 3; ++k) {  // a non-finite coordinate (only if the check did not throw) goes to cell 0
+      const Real f = std::floor((sp.x[i][k] - lo[k]) / c);
+      ix[k] = f >= 0 ? static_cast<int>(std::min<Real>(f, dims[k] - 1)) : 0;
+    }
     const Index cid = static_cast<Index>((static_cast<std::size_t>(ix[0]) * dims[1] + ix[1]) * dims[2] + ix[2]);
     sphere_cell[i] = cid;
     ++cell_start[static_cast<std::size_t>(cid) + 1];
@@ -322,6 +339,7 @@ void Simulation::Impl::rebuild_merge() {
   x_build = sp.x;
   std::fill(wall_travel.begin(), wall_travel.end(), 0.0);
   need_rebuild = false;
+  force_pass_ready = false;  // new slots: the next force pass prepares its chunks
   disp_valid = false;  // displacements count from this build now
   ++n_rebuilds;
 }
@@ -503,6 +521,7 @@ int Simulation::Impl::team() const {
 }
 
 void Simulation::Impl::prepare_force_pass() {
+  force_pass_ready = true;
   const std::size_t cs = static_cast<std::size_t>(chunk);
   n_chunks = (nslots() + cs - 1) / cs;
   chunk_energy.resize(n_chunks);
@@ -510,39 +529,48 @@ void Simulation::Impl::prepare_force_pass() {
 }
 
 void Simulation::Impl::forces_in_region(const StepContext& ctx) {
-  // The serial parts run on the master thread (`master` + barrier, not `single`): they allocate the new lists, and
-  // glibc gives each thread its own arena, so allocating them on whichever thread came first scattered the lists
-  // over two arenas (measured: 2-thread peak RSS 1327 instead of 1037 B/sphere at 60 000 spheres).
-#pragma omp master
-  {
-    if (pending_disp) {
-      disp2 = *std::max_element(thread_m2.begin(), thread_m2.end());
-      disp_valid = pending_disp_valid;
-      pending_disp = false;
-    }
-    try {
-      rebuild_now = check_rebuild();
-      if (rebuild_now) rebuild_bin();
-      else prepare_force_pass();
-    } catch (...) {
-      region_error = std::current_exception();
-    }
-  }
+  // Most steps: the displacement is known and no rebuild is due. Every thread takes that decision from the same
+  // shared data (nothing writes it before the contacts' barrier), so the contacts start without a barrier; the check
+  // is recorded (wall travel) after that barrier, when nobody reads it any more.
+  const bool known = pending_disp ? pending_disp_valid : disp_valid;
+  const Real m2 = pending_disp ? max_displacement() : disp2;
+  const bool fast = force_pass_ready && !need_rebuild && known && !rebuild_due(m2);
+  if (!fast) {
+    // The serial parts run on the master thread (`master` + barrier, not `single`): they allocate the new lists,
+    // and glibc gives each thread its own arena, so allocating them on whichever thread came first scattered the
+    // lists over two arenas (measured: 2-thread peak RSS 1327 instead of 1027 B/sphere at 60 000 spheres).
 #pragma omp barrier
-  if (region_error) return;
-  if (rebuild_now) {
-    rebuild_pairs();
 #pragma omp master
     {
+      if (pending_disp) {
+        disp2 = m2;
+        disp_valid = pending_disp_valid;
+        pending_disp = false;
+      }
       try {
-        rebuild_merge();
-        prepare_force_pass();
+        rebuild_now = check_rebuild();
+        if (rebuild_now) rebuild_bin();
+        else prepare_force_pass();
       } catch (...) {
         region_error = std::current_exception();
       }
     }
 #pragma omp barrier
     if (region_error) return;
+    if (rebuild_now) {
+      rebuild_pairs();
+#pragma omp master
+      {
+        try {
+          rebuild_merge();
+          prepare_force_pass();
+        } catch (...) {
+          region_error = std::current_exception();
+        }
+      }
+#pragma omp barrier
+      if (region_error) return;
+    }
   }
   // contacts in chunks
 #pragma omp for schedule(dynamic)
@@ -553,6 +581,10 @@ void Simulation::Impl::forces_in_region(const StepContext& ctx) {
   {
     elastic_energy = 0;
     for (Real e : chunk_energy) elastic_energy += e;
+    if (fast) {
+      pending_disp = false;
+      record_check();
+    }
   }
 }
 
@@ -644,7 +676,7 @@ void Simulation::Impl::advance(Real t_force) {
     integ.pre_force(b, dt, b0, b1);
     if (second_order) {
       thread_m2[t] = update_sphere_range(b0, b1, measure_before);
-      // the displacement is combined by the rebuild check's `single` (pending_disp): one barrier fewer
+      // every thread's displacement is in thread_m2 after this barrier; forces_in_region combines them (pending_disp)
 #pragma omp barrier
     }
     forces_in_region(ctx);
@@ -657,7 +689,7 @@ void Simulation::Impl::advance(Real t_force) {
   }
   if (region_error) std::rethrow_exception(std::exchange(region_error, nullptr));
   if (!second_order) {
-    disp2 = *std::max_element(thread_m2.begin(), thread_m2.end());
+    disp2 = max_displacement();
     disp_valid = true;
   }
   n_pp = n_pw = 0;

@@ -53,6 +53,10 @@ inline std::pair<std::size_t, std::size_t> thread_range(std::size_t n) {
   return {n * t / nt, n * (t + 1) / nt};
 }
 
+// max that keeps a NaN (std::max drops it): a body gone non-finite must make the displacement NaN, so that the
+// rebuild check finds a rebuild due and the health check names the body at once.
+inline Real max_keep_nan(Real a, Real b) { return (b > a || std::isnan(b)) ? b : a; }
+
 inline bool key_less(Index a0, Index a1, Index b0, Index b1) { return a0 < b0 || (a0 == b0 && a1 < b1); }
 
 }  // namespace engine_detail
@@ -102,6 +106,11 @@ struct Simulation::Impl {
   std::size_t n_chunks = 0;
   // Per-thread partial results of a parallel region, combined in thread order after it.
   std::vector<Real> thread_m2;
+  Real max_displacement() const {  // over thread_m2, keeping a NaN
+    Real m = 0;
+    for (Real v : thread_m2) m = max_keep_nan(m, v);
+    return m;
+  }
   std::vector<long long> thread_cpp, thread_cpw;
   // Shared decisions of a parallel region (written in a `single`, read by every thread after its barrier).
   bool rebuild_now = false;
@@ -167,7 +176,10 @@ struct Simulation::Impl {
   void evaluate_walls(std::size_t w0, std::size_t w1, Scratch& sc);
   // Body force and torque from the contact outputs for bodies [b0, b1) (fixed summation order); counts contacts.
   void reduce_bodies(std::size_t b0, std::size_t b1, long long& pp, long long& pw);
-  bool check_rebuild();
+  bool check_rebuild();                  // the rebuild decision, recorded (rebuild_due + record_check)
+  bool rebuild_due(Real m2) const;       // the decision for a largest squared displacement m2; changes nothing
+  void record_check();                   // the check's state changes when no rebuild follows (wall travel)
+  bool force_pass_ready = false;         // n_chunks and the chunk arrays match the lists (prepare_force_pass)
   void rebuild();                        // rebuild_bin + rebuild_pairs (own region) + rebuild_merge
   void rebuild_bin();                    // serial: grid, sphere cells
   void rebuild_pairs();                  // every thread of a region (or serially outside one): pair search

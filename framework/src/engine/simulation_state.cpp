@@ -275,6 +275,7 @@ void Simulation::load_state(ByteReader& r) {
   m.ins_hash_step = -1;
   m.ins_hash_n = 0;
   m.disp_valid = false;
+  m.force_pass_ready = false;
   m.fill_view();
   r.section("inserters");
   load_plugins(r, m.s.inserters, m.s.inserter_names, "inserter", m.view);

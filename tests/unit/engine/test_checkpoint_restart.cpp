@@ -251,6 +251,17 @@ TEST_CASE("instability detection names the step, the body and the likely cause",
     const auto m = msg([&] { s->check_health(); });
     CHECK_THAT(m, Catch::Contains("body 3 has a non-finite state") && Catch::Contains("Rayleigh"));
   }
+  {  // the same met by a neighbour rebuild inside the step's parallel region (2 threads): the error is carried out
+     // of the region and reported, not a crash (an exception cannot leave an OpenMP region)
+    // The NaN displacement makes the rebuild due; the grid meets the body in the same step.
+    auto s = make_sim(2, 0);
+    s->run();
+    s->set_body_velocity(3, Vec3(std::nan(""), 0, 0), Vec3::Zero());
+    const long long before = s->step_count();
+    const auto m = msg([&] { s->step(); });
+    CHECK(s->step_count() == before);  // the step did not complete
+    CHECK_THAT(m, Catch::Contains("body 3 has a non-finite state"));
+  }
   {  // a body shot out of the drum
     auto s = make_sim(1, 0);
     s->run();
