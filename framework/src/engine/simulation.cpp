@@ -516,8 +516,24 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
 
 int Simulation::Impl::team() const {
   // Small systems run serially: a team costs more than their work.
-  return st.spheres.size() >= static_cast<std::size_t>(chunk) / 2 || nslots() > static_cast<std::size_t>(chunk) ? threads
-                                                                                                               : 1;
+  const bool large = st.spheres.size() >= static_cast<std::size_t>(chunk) / 2 || nslots() > static_cast<std::size_t>(chunk);
+  return large ? threads : 1;
+}
+
+void Simulation::Impl::begin_region() {
+  region_error = nullptr;
+  std::fill(thread_m2.begin(), thread_m2.end(), 0.0);
+  std::fill(thread_cpp.begin(), thread_cpp.end(), 0);
+  std::fill(thread_cpw.begin(), thread_cpw.end(), 0);
+}
+
+void Simulation::Impl::end_region() {
+  if (region_error) std::rethrow_exception(std::exchange(region_error, nullptr));
+  n_pp = n_pw = 0;
+  for (std::size_t t = 0; t < thread_cpp.size(); ++t) {
+    n_pp += thread_cpp[t];
+    n_pw += thread_cpw[t];
+  }
 }
 
 void Simulation::Impl::prepare_force_pass() {
@@ -632,11 +648,8 @@ void Simulation::Impl::compute_forces(Real t_force) {
   for (auto& w : s.walls) w->set_time(t_force);
   const StepContext ctx{dt, t_force, step};
   const std::size_t nb = st.bodies.size();
-  region_error = nullptr;
-  const int nteam = team();
-  std::fill(thread_cpp.begin(), thread_cpp.end(), 0);
-  std::fill(thread_cpw.begin(), thread_cpw.end(), 0);
-#pragma omp parallel num_threads(nteam)
+  begin_region();
+#pragma omp parallel num_threads(team())
   {
     forces_in_region(ctx);
     if (!region_error) {
@@ -645,12 +658,7 @@ void Simulation::Impl::compute_forces(Real t_force) {
       reduce_bodies(b0, b1, thread_cpp[t], thread_cpw[t]);
     }
   }
-  if (region_error) std::rethrow_exception(std::exchange(region_error, nullptr));
-  n_pp = n_pw = 0;
-  for (std::size_t t = 0; t < thread_cpp.size(); ++t) {
-    n_pp += thread_cpp[t];
-    n_pw += thread_cpw[t];
-  }
+  end_region();
 }
 
 void Simulation::Impl::advance(Real t_force) {
@@ -659,17 +667,13 @@ void Simulation::Impl::advance(Real t_force) {
   BodyArrays& b = st.bodies;
   const std::size_t nb = b.size();
   const Integrator& integ = *s.integrator;
-  region_error = nullptr;
+  begin_region();
   // Second order: bodies drift before the force, whose rebuild check uses the displacement measured right there.
   // First order: they drift after it; the displacement measured then serves the next step's check.
   const bool measure_before = second_order && can_measure();
   pending_disp = second_order;
   pending_disp_valid = measure_before;
-  const int nteam = team();
-  std::fill(thread_m2.begin(), thread_m2.end(), 0.0);
-  std::fill(thread_cpp.begin(), thread_cpp.end(), 0);
-  std::fill(thread_cpw.begin(), thread_cpw.end(), 0);
-#pragma omp parallel num_threads(nteam)
+#pragma omp parallel num_threads(team())
   {
     const auto [b0, b1] = thread_range(nb);
     const std::size_t t = static_cast<std::size_t>(thread_id());
@@ -687,15 +691,10 @@ void Simulation::Impl::advance(Real t_force) {
       if (!second_order) thread_m2[t] = update_sphere_range(b0, b1, true);
     }
   }
-  if (region_error) std::rethrow_exception(std::exchange(region_error, nullptr));
+  end_region();
   if (!second_order) {
     disp2 = max_displacement();
     disp_valid = true;
-  }
-  n_pp = n_pw = 0;
-  for (std::size_t t = 0; t < thread_cpp.size(); ++t) {
-    n_pp += thread_cpp[t];
-    n_pw += thread_cpw[t];
   }
 }
 

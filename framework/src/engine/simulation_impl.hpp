@@ -164,6 +164,10 @@ struct Simulation::Impl {
   Real disp2 = 0;
   bool disp_valid = false;
   int team() const;  // threads of the step's parallel region
+  // Around a force-pass region: clears the per-thread partials and the held exception; then rethrows it, or sums
+  // the threads' contact counts.
+  void begin_region();
+  void end_region();
   // One time step: integration, sphere update, rebuild check, forces, reduction, integration, in ONE parallel region.
   void advance(Real t_force);
   // The force pass on its own (before the first second-order step; after a restore), in its own region.
