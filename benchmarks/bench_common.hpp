@@ -5,12 +5,15 @@
 // bitwise state checksum (to check 1- vs 2-thread identity from the benchmark itself).
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <initializer_list>
 #include <fstream>
 
 #include <malloc.h>
 #include <memory>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -76,6 +79,7 @@ struct DrumSpec {
   Real rpm = 5;
   Real dt = 5e-6;
   Real skin = 0.7e-3;
+  Real shear_modulus = 1.13e7;  // grains and walls (drum_wheat settles with a softened copy)
   int threads = 1;
   int contact_chunk = 2048;
 };
@@ -84,7 +88,7 @@ inline SimulationSetup drum_setup(const DrumSpec& d, std::vector<ShapeLibraryEnt
   SimulationSetup s;
   Material m;
   m.name = "glass";
-  m.shear_modulus = 1.13e7;
+  m.shear_modulus = d.shear_modulus;
   m.poisson_ratio = 0.22;
   m.density = 1370;
   s.materials.add(m);
@@ -131,10 +135,46 @@ inline std::vector<Vec3> drum_lattice(const DrumSpec& d, std::size_t n, Real spa
   return pts;
 }
 
+// A bench's state to start timed simulations from (copied body by body into a fresh simulation per thread count).
+struct Snapshot {
+  std::vector<Vec3> x, v, w;
+  std::vector<Quat> q;
+  double time = 0;
+};
+
+inline Snapshot snapshot(const Simulation& sim) {
+  const auto& b = sim.state().bodies;
+  return Snapshot{b.x, b.v, b.omega, b.q, sim.time()};
+}
+
+// Every argument must be one of `keys` followed by a value; --help (or a mistake) prints the usage line. A typo
+// must not start the default run, which takes minutes.
+inline void check_args(int argc, char** argv, std::initializer_list<const char*> keys, const char* usage) {
+  for (int k = 1; k < argc; k += 2) {
+    bool known = false;
+    for (const char* key : keys) known = known || std::strcmp(argv[k], key) == 0;
+    if (!known || k + 1 >= argc) {
+      const bool help = std::strcmp(argv[k], "--help") == 0 || std::strcmp(argv[k], "-h") == 0;
+      if (!help) std::fprintf(stderr, "%s: %s %s\n", argv[0], known ? "missing value after" : "unknown argument", argv[k]);
+      std::fprintf(stderr, "usage: %s\n", usage);
+      std::exit(help ? 0 : 2);
+    }
+  }
+}
+
 inline std::string arg_value(int argc, char** argv, const char* key, const std::string& def) {
   for (int k = 1; k + 1 < argc; ++k)
     if (std::strcmp(argv[k], key) == 0) return argv[k + 1];
   return def;
+}
+
+// "1,2,2" -> {1, 2, 2}
+inline std::vector<long> long_list(const std::string& s) {
+  std::vector<long> v;
+  std::stringstream ss(s);
+  std::string t;
+  while (std::getline(ss, t, ',')) v.push_back(std::stol(t));
+  return v;
 }
 
 }  // namespace granum::bench

@@ -17,14 +17,6 @@ using namespace granum::bench;
 
 namespace {
 
-std::vector<long> list(const std::string& s) {
-  std::vector<long> v;
-  std::stringstream ss(s);
-  std::string t;
-  while (std::getline(ss, t, ',')) v.push_back(std::stol(t));
-  return v;
-}
-
 ShapeLibraryEntry sphere(Real r) {
   ShapeLibraryEntry e;
   e.generator = "spheres";
@@ -35,17 +27,14 @@ ShapeLibraryEntry sphere(Real r) {
   return e;
 }
 
-struct Snapshot {
-  std::vector<Vec3> x, v, w;
-  std::vector<Quat> q;
-  double time = 0;
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  const auto sizes = list(arg_value(argc, argv, "--sizes", "10000,60000"));
-  const auto threads = list(arg_value(argc, argv, "--threads", "1,2"));
+  check_args(argc, argv, {"--sizes", "--threads", "--steps", "--settle-steps", "--warm", "--dt-settle", "--chunk"},
+             "drum_spheres [--sizes 10000,60000] [--threads 1,2] [--steps 20000] [--settle-steps 5000] [--warm 200] "
+             "[--dt-settle 2e-5] [--chunk 2048]");
+  const auto sizes = long_list(arg_value(argc, argv, "--sizes", "10000,60000"));
+  const auto threads = long_list(arg_value(argc, argv, "--threads", "1,2"));
   const long steps = std::stol(arg_value(argc, argv, "--steps", "20000"));
   const long settle = std::stol(arg_value(argc, argv, "--settle-steps", "5000"));
   const long warm = std::stol(arg_value(argc, argv, "--warm", "200"));
@@ -70,12 +59,7 @@ int main(int argc, char** argv) {
       sim.steps(settle);
       const double ts = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       std::fprintf(stderr, "[settle] %ld spheres, %ld steps at dt %.3g s in %.1f s\n", n, settle, dt_settle, ts);
-      const auto& b = sim.state().bodies;
-      snap.x = b.x;
-      snap.v = b.v;
-      snap.w = b.omega;
-      snap.q = b.q;
-      snap.time = sim.time();
+      snap = snapshot(sim);
     }
     for (long th : threads) {
       // this simulation's own peak: the settling run and earlier thread counts are gone, their pages returned

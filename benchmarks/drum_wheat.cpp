@@ -1,10 +1,13 @@
-// drum_wheat: the paper's drum (150 mm x 50 mm, 5 rpm) with 9000 seven-sphere wheat-like seeds (63 000 spheres),
-// dt = 30 % of the Rayleigh time of the smallest sphere, Euler integration, wheat material (G = 1.13e7, nu = 0.22,
-// rho = 1370, e = 0.4, mu_s = 0.3, mu_r = 0.3 CDT on all pairs). The seed is a stand-in for the wheat plugin's shape:
-// 7 spheres on a line, radii 0.575..1.6 mm, 6.3 mm long (smallest sphere r = 0.575 mm as the paper's seed tip).
-// Fill: seeds on a lattice aligned with the axis, settle `--settle-steps` untimed, then time `--steps` steps.
+// Fill: seeds on a lattice aligned with the axis (about 1.6 times as loose as a settled bed). Settling, untimed:
+// `--settle-steps` steps with the grains and walls `--soften` times softer (shear modulus; the Rayleigh step grows
+// by its square root) while the drum turns, so the lattice collapses into a dense, disordered bed in a fraction of
+// the cost, then half as many steps at the square root of that softening; the settled state goes (at rest) into a
+// simulation at the real stiffness per thread count, which relaxes `--relax-steps` steps (the bed's overlaps
+// shrink to the stiff ones) before `--steps` timed steps. After each stiffening the bodies are stopped every 250
+// steps (quenching): the elastic energy the stiffer copy releases would otherwise throw the bed apart.
 // Reports simulated seconds per wall-clock hour and sphere-steps/s; one JSON line per thread count.
-//   drum_wheat [--seeds 9000] [--threads 1,2] [--steps 1000] [--settle-steps 3000]
+//   drum_wheat [--seeds 9000] [--threads 1,2] [--steps 1000] [--settle-steps 6000] [--soften 100] [--relax-steps 2000]
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <sstream>
@@ -14,16 +17,9 @@
 using namespace granum;
 using namespace granum::bench;
 
-int main(int argc, char** argv) {
-  const long seeds = std::stol(arg_value(argc, argv, "--seeds", "9000"));
-  const long steps = std::stol(arg_value(argc, argv, "--steps", "1000"));
-  const long settle = std::stol(arg_value(argc, argv, "--settle-steps", "3000"));
-  std::vector<long> threads;
-  {
-    std::stringstream ss(arg_value(argc, argv, "--threads", "1,2"));
-    std::string t;
-    while (std::getline(ss, t, ',')) threads.push_back(std::stol(t));
-  }
+namespace {
+
+ShapeLibraryEntry wheat_seed() {
   ShapeLibraryEntry seed;
   seed.generator = "wheat";
   seed.label = "wheat7";
@@ -34,30 +30,107 @@ int main(int argc, char** argv) {
     seed.shape.offsets.push_back(Vec3(xs[k] * mm, 0, 0));
     seed.shape.radii.push_back(rs[k] * mm);
   }
+  return seed;
+}
+
+SimulationSetup wheat_setup(const DrumSpec& d) {
+  SimulationSetup s = drum_setup(d, {wheat_seed()});
+  s.dt = 0;
+  s.dt_rayleigh_fraction = 0.30;
+  s.skin = 0.4 * 0.575e-3 * 2;  // 0.46 mm
+  s.integrator = own<Integrator>(std::make_unique<EulerIntegrator>());
+  return s;
+}
+
+// Seeds along the drum axis (y), pitch 6.7 mm along y and 3.35 mm across, lowest first.
+std::vector<Vec3> wheat_lattice(const DrumSpec& d, std::size_t n) {
+  const Real mm = 1e-3, px = 3.35 * mm, py = 6.7 * mm, Rin = 0.5 * d.diameter - 1.7 * mm;
+  std::vector<Vec3> pts;
+  const int ny = static_cast<int>((d.length - py) / py) + 1;
+  for (int iz = -30; iz <= 30; ++iz)
+    for (int ix = -30; ix <= 30; ++ix) {
+      const Real x = ix * px, z = iz * px;
+      if (x * x + z * z > Rin * Rin) continue;
+      for (int iy = 0; iy < ny; ++iy) pts.emplace_back(x, -0.5 * d.length + 0.5 * py + 0.05 * mm + iy * py, z);
+    }
+  std::stable_sort(pts.begin(), pts.end(), [](const Vec3& a, const Vec3& b) { return a.z() < b.z(); });
+  if (pts.size() > n) pts.resize(n);
+  return pts;
+}
+
+// Touching contacts per sphere (a sphere-sphere contact counts for both spheres).
+double contacts_per_sphere(const Simulation& sim) {
+  return (2.0 * static_cast<double>(sim.n_contacts()) + static_cast<double>(sim.n_wall_contacts())) /
+         static_cast<double>(sim.state().spheres.size());
+}
+
+double mean_speed(const Simulation& sim) {
+  const auto& v = sim.state().bodies.v;
+  double s = 0;
+  for (const Vec3& x : v) s += x.norm();
+  return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+}
+
+// Steps with every body stopped each 250 steps (quenching): takes out the elastic energy that a stiffer copy of a
+// softer bed releases, which e = 0.4 alone would damp only over many bounces.
+void quenched_steps(Simulation& sim, long n) {
+  for (long done = 0; done < n;) {
+    const long k = std::min<long>(250, n - done);
+    sim.steps(k);
+    done += k;
+    for (std::size_t b = 0; b < sim.state().bodies.size(); ++b)
+      sim.set_body_velocity(static_cast<Index>(b), Vec3::Zero(), Vec3::Zero());
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  check_args(argc, argv, {"--seeds", "--threads", "--steps", "--settle-steps", "--soften", "--relax-steps"},
+             "drum_wheat [--seeds 9000] [--threads 1,2] [--steps 1000] [--settle-steps 6000] [--soften 100] "
+             "[--relax-steps 2000]");
+  const long seeds = std::stol(arg_value(argc, argv, "--seeds", "9000"));
+  const long steps = std::stol(arg_value(argc, argv, "--steps", "1000"));
+  const long settle = std::stol(arg_value(argc, argv, "--settle-steps", "6000"));
+  const Real soften = std::stod(arg_value(argc, argv, "--soften", "100"));
+  const long relax = std::stol(arg_value(argc, argv, "--relax-steps", "2000"));
+  const std::vector<long> threads = long_list(arg_value(argc, argv, "--threads", "1,2"));
+  const Quat along_y(Eigen::AngleAxis<Real>(0.5 * kPi, Vec3::UnitZ()));  // body x -> world y
+  // Settling in stages of decreasing softness (soften, then its square root): each stage starts at rest from the
+  // last one's positions. Going from 100x softer to the real stiffness at once would fire the bed apart (measured:
+  // mean speed 0.97 m/s after 500 steps): the stored elastic energy scales with the stiffness ratio to the 5/3.
+  Snapshot snap;
+  const int nthreads = static_cast<int>(*std::max_element(threads.begin(), threads.end()));
+  for (int stage = 0; stage < 2; ++stage) {
+    const Real factor = stage == 0 ? soften : std::sqrt(soften);
+    const long n_steps = stage == 0 ? settle : settle / 2;
+    DrumSpec ds;
+    ds.shear_modulus /= factor;
+    ds.threads = nthreads;
+    Simulation sim(wheat_setup(ds));
+    if (stage == 0)
+      for (const Vec3& p : wheat_lattice(ds, static_cast<std::size_t>(seeds))) sim.add_body(0, p, along_y, Vec3::Zero());
+    else
+      for (std::size_t k = 0; k < snap.x.size(); ++k) sim.add_body(0, snap.x[k], snap.q[k], Vec3::Zero());
+    const auto t0 = std::chrono::steady_clock::now();
+    if (stage == 0) sim.steps(n_steps);
+    else quenched_steps(sim, n_steps);
+    const double ts = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::fprintf(stderr, "[settle] %zu seeds, %ld steps at dt %.3g s (shear modulus / %.3g) = %.3g s simulated in "
+                 "%.1f s: %.2f contacts/sphere, mean speed %.3g m/s\n",
+                 sim.state().bodies.size(), n_steps, sim.dt(), factor, sim.time(), ts, contacts_per_sphere(sim),
+                 mean_speed(sim));
+    snap = snapshot(sim);
+  }
   for (long th : threads) {
+    reset_peak_rss();
     DrumSpec d;
     d.threads = static_cast<int>(th);
-    SimulationSetup s = drum_setup(d, {seed});
-    s.dt = 0;
-    s.dt_rayleigh_fraction = 0.30;
-    s.skin = 0.4 * 0.575e-3 * 2;  // 0.46 mm
-    s.integrator = own<Integrator>(std::make_unique<EulerIntegrator>());
-    Simulation sim(std::move(s));
-    // lattice: seeds along the drum axis (y), pitch 6.7 mm along y and 3.35 mm across
-    const Real px = 3.35 * mm, py = 6.7 * mm, Rin = 0.075 - 1.7 * mm;
-    std::vector<Vec3> pts;
-    const int ny = static_cast<int>((d.length - py) / py) + 1;
-    for (int iz = -30; iz <= 30; ++iz)
-      for (int ix = -30; ix <= 30; ++ix) {
-        const Real x = ix * px, z = iz * px;
-        if (x * x + z * z > Rin * Rin) continue;
-        for (int iy = 0; iy < ny; ++iy) pts.emplace_back(x, -0.5 * d.length + 0.5 * py + 0.05 * mm + iy * py, z);
-      }
-    std::stable_sort(pts.begin(), pts.end(), [](const Vec3& a, const Vec3& b) { return a.z() < b.z(); });
-    if (pts.size() > static_cast<std::size_t>(seeds)) pts.resize(static_cast<std::size_t>(seeds));
-    const Quat along_y(Eigen::AngleAxis<Real>(0.5 * kPi, Vec3::UnitZ()));  // body x -> world y
-    for (const Vec3& p : pts) sim.add_body(0, p, along_y, Vec3::Zero());
-    sim.steps(settle);
+    Simulation sim(wheat_setup(d));
+    for (std::size_t k = 0; k < snap.x.size(); ++k) sim.add_body(0, snap.x[k], snap.q[k], Vec3::Zero());
+    quenched_steps(sim, relax);
+    std::fprintf(stderr, "[relax] %ld steps at the real stiffness: %.2f contacts/sphere, mean speed %.3g m/s\n", relax,
+                 contacts_per_sphere(sim), mean_speed(sim));
     const auto t0 = std::chrono::steady_clock::now();
     sim.steps(steps);
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -65,16 +138,17 @@ int main(int argc, char** argv) {
     const double sim_s = static_cast<double>(steps) * sim.dt();
     const double per_hour = sim_s / el * 3600.0;
     const double rate = static_cast<double>(ns) * static_cast<double>(steps) / el;
-    const double cps = (2.0 * static_cast<double>(sim.n_contacts()) + static_cast<double>(sim.n_wall_contacts())) /
-                       static_cast<double>(ns);
+    const double cps = contacts_per_sphere(sim);
     const double bps = 1024.0 * static_cast<double>(peak_rss_kib()) / static_cast<double>(ns);
+    const double ccd_hours = 13.0 * 5.0 / per_hour;  // the paper's CCD: 13 runs of 5 s simulated
     std::printf("drum_wheat seeds=%zu spheres=%zu threads=%ld dt=%.3g s steps=%ld: %.2f s, %.3e sphere-steps/s, "
-                "%.1f simulated s per wall-clock hour, %.2f contacts/sphere, peak RSS %.0f B/sphere\n",
-                nb, ns, th, sim.dt(), steps, el, rate, per_hour, cps, bps);
+                "%.1f simulated s per wall-clock hour (13-run CCD of 5 s: %.1f h), %.2f contacts/sphere, "
+                "peak RSS %.0f B/sphere\n",
+                nb, ns, th, sim.dt(), steps, el, rate, per_hour, ccd_hours, cps, bps);
     std::printf("JSON {\"bench\":\"drum_wheat\",\"seeds\":%zu,\"spheres\":%zu,\"threads\":%ld,\"dt\":%.4g,"
                 "\"steps\":%ld,\"seconds\":%.4f,\"sphere_steps_per_s\":%.5e,\"simulated_s_per_hour\":%.3f,"
-                "\"contacts_per_sphere\":%.3f,\"peak_rss_bytes_per_sphere\":%.1f}\n",
-                nb, ns, th, sim.dt(), steps, el, rate, per_hour, cps, bps);
+                "\"ccd_hours\":%.2f,\"contacts_per_sphere\":%.3f,\"peak_rss_bytes_per_sphere\":%.1f}\n",
+                nb, ns, th, sim.dt(), steps, el, rate, per_hour, ccd_hours, cps, bps);
     std::fflush(stdout);
   }
   return 0;
