@@ -1,6 +1,15 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
+# The instrumented CI build (tests/fuzz/fuzz_hook.cmake sets GRANUM_FUZZ) keeps ASan + UBSan in the tests but drops
+# the libFuzzer coverage hooks (only the code under fuzzing needs them) and compiles the test code at -O0: the time
+# the tests run is spent in the framework and plugins, which stay at -O1. test_engine is the exception (it
+# instantiates the contact kernels in its own files) and stays at -O1. Measured on one test file with clang 14:
+# 12.3 s at -O1 with the hooks, 5.5 s at -O0 without.
+if(GRANUM_FUZZ)
+  add_compile_options(-fno-sanitize=fuzzer-no-link -O0)
+endif()
+
 # One Catch2 main for every test executable (CATCH_CONFIG_MAIN only there).
 add_library(granum_catch_main OBJECT main.cpp)
 target_link_libraries(granum_catch_main PUBLIC Catch2::Catch2)
@@ -28,6 +37,9 @@ endfunction()
 foreach(m core io geometry analysis output study trace engine scenario campaign)
   granum_unit_test(${m})
 endforeach()
+if(GRANUM_FUZZ AND TARGET test_engine)
+  target_compile_options(test_engine PRIVATE -O1)  # after the directory's -O0: the last -O wins
+endif()
 
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt")
   add_subdirectory(integration)
