@@ -3,9 +3,10 @@ include(Catch)
 
 # The instrumented CI build (tests/fuzz/fuzz_hook.cmake sets GRANUM_FUZZ) keeps ASan + UBSan in the tests but drops
 # the libFuzzer coverage hooks (only the code under fuzzing needs them) and compiles the test code at -O0: the time
-# the tests run is spent in the framework and plugins, which stay at -O1. test_engine is the exception (it
-# instantiates the contact kernels in its own files) and stays at -O1. Measured on one test file with clang 14:
-# 12.3 s at -O1 with the hooks, 5.5 s at -O0 without.
+# most tests run is spent in the framework and plugins, which stay at -O1. test_engine (it instantiates the contact
+# kernels in its own files) and test_study (Monte Carlo loops and Eigen algebra in the test files: at -O0 its joint
+# posterior test ran 206 s instead of 92 s) stay at -O1. Measured on one test file with clang 14: 12.3 s at -O1 with
+# the hooks, 5.5 s at -O0 without.
 if(GRANUM_FUZZ)
   add_compile_options(-fno-sanitize=fuzzer-no-link -O0)
 endif()
@@ -37,8 +38,12 @@ endfunction()
 foreach(m core io geometry analysis output study trace engine scenario campaign)
   granum_unit_test(${m})
 endforeach()
-if(GRANUM_FUZZ AND TARGET test_engine)
-  target_compile_options(test_engine PRIVATE -O1)  # after the directory's -O0: the last -O wins
+if(GRANUM_FUZZ)
+  foreach(t test_engine test_study)
+    if(TARGET ${t})
+      target_compile_options(${t} PRIVATE -O1)  # after the directory's -O0: the last -O wins
+    endif()
+  endforeach()
 endif()
 
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt")
