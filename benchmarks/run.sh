@@ -34,7 +34,7 @@ threads=${threads%,}
 echo "== OMP_WAIT_POLICY=$OMP_WAIT_POLICY native=$native; machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2-)"
 if [[ $quick == 1 ]]; then
   "$bin/drum_spheres" --sizes 10000 --threads "$threads" --steps 2000 --settle-steps 4000 | tee -a "$out.log"
-  "$bin/drum_wheat" --threads 1,2 --steps 200 --settle-steps 4000 --relax-steps 1500 | tee -a "$out.log"
+  "$bin/drum_wheat" --threads 1,2 --steps 300 --relax-steps 1500 | tee -a "$out.log"
 else
   "$bin/drum_spheres" --sizes 10000,60000 --threads "$threads" --steps 20000 --settle-steps 5000 | tee -a "$out.log"
   "$bin/drum_wheat" --threads 1,2 | tee -a "$out.log"
