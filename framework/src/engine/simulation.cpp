@@ -522,7 +522,6 @@ int Simulation::Impl::team() const {
 
 void Simulation::Impl::begin_region() {
   region_error = nullptr;
-  for (std::size_t t = 0; t < scratch.size(); ++t) home_next[t].next.store(0, std::memory_order_relaxed);
   std::fill(thread_m2.begin(), thread_m2.end(), 0.0);
   std::fill(thread_cpp.begin(), thread_cpp.end(), 0);
   std::fill(thread_cpw.begin(), thread_cpw.end(), 0);
@@ -543,35 +542,6 @@ void Simulation::Impl::prepare_force_pass() {
   n_chunks = (nslots() + cs - 1) / cs;
   chunk_energy.resize(n_chunks);
   if (chunk_out.size() < n_chunks) chunk_out.resize(n_chunks);
-  // home threads: the sphere ranges of the threads' body ranges (thread_range), and the sphere of each chunk's
-  // first slot (pairs are sorted by i, each wall's candidates by sphere: the homes are runs of chunks)
-  const std::size_t nt_home = static_cast<std::size_t>(team_size()), nb = st.bodies.size(), np = P();
-  std::vector<Index> sphere_begin(nt_home + 1, static_cast<Index>(st.spheres.size()));
-  for (std::size_t t = 0; t < nt_home; ++t) {
-    const std::size_t b0 = nb * t / nt_home;
-    if (b0 < nb) sphere_begin[t] = st.bodies.first_sphere[b0];
-  }
-  home_chunks.resize(nt_home);
-  for (auto& h : home_chunks) h.clear();
-  for (std::size_t c = 0; c < n_chunks; ++c) {
-    const std::size_t k = c << chunk_shift;
-    const Index sphere = k < np ? pi[k] : wc[k - np].sphere;
-    std::size_t t = 0;
-    while (t + 1 < nt_home && sphere >= sphere_begin[t + 1]) ++t;
-    home_chunks[t].push_back(c);
-  }
-}
-
-void Simulation::Impl::process_chunks(const StepContext& ctx) {
-  const std::size_t me = static_cast<std::size_t>(thread_id()), nh = home_chunks.size();
-  Scratch& sc = scratch[me];
-  // own list first, then the others' in turn (any team size works: every thread walks every list)
-  for (std::size_t r = 0; r < nh; ++r) {
-    const std::size_t u = (me + r) % nh;
-    const std::vector<std::size_t>& list = home_chunks[u];
-    for (std::size_t q; (q = home_next[u].next.fetch_add(1, std::memory_order_relaxed)) < list.size();)
-      process_chunk(list[q], sc, ctx, chunk_energy[list[q]]);
-  }
 }
 
 void Simulation::Impl::forces_in_region(const StepContext& ctx) {
@@ -618,8 +588,10 @@ void Simulation::Impl::forces_in_region(const StepContext& ctx) {
       if (region_error) return;
     }
   }
-  process_chunks(ctx);
-#pragma omp barrier
+  // contacts in chunks
+#pragma omp for schedule(dynamic)
+  for (std::size_t c = 0; c < n_chunks; ++c)
+    process_chunk(c, scratch[static_cast<std::size_t>(thread_id())], ctx, chunk_energy[c]);
   // in chunk order, so the sum does not depend on which thread took which chunk
 #pragma omp single nowait
   {
@@ -821,7 +793,6 @@ Simulation::Simulation(SimulationSetup setup) : p_(std::make_unique<Impl>()) {
   for (std::size_t k = 0; k < s.observers.size(); ++k)
     if (s.observer_names[k].empty()) s.observer_names[k] = "observer" + std::to_string(k);
   m.scratch.resize(static_cast<std::size_t>(std::max(1, m.threads)));
-  m.home_next = std::make_unique<Impl::ChunkCounter[]>(m.scratch.size());
   m.thread_m2.assign(m.scratch.size(), 0.0);
   m.thread_cpp.assign(m.scratch.size(), 0);
   m.thread_cpw.assign(m.scratch.size(), 0);

@@ -5,11 +5,9 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <exception>
 #include <limits>
-#include <memory>
 #include <random>
 #include <unordered_map>
 #include <utility>
@@ -106,16 +104,6 @@ struct Simulation::Impl {
   std::vector<std::uint8_t> touch;  // 1 touching; 0 not touching and history zero; 2 not evaluated since the rebuild
   // Contact chunks of this force pass (prepare_force_pass).
   std::size_t n_chunks = 0;
-  // The chunks by home thread (prepare_force_pass): a chunk is home to the thread whose body range holds the sphere
-  // of its first slot. A thread takes its home chunks first (their bodies are in its cache: it drifted them and
-  // will sum their forces), then helps with the others' (work stealing through home_next; a chunk's result does
-  // not depend on who computes it, so the step stays bitwise deterministic).
-  std::vector<std::vector<std::size_t>> home_chunks;
-  struct alignas(64) ChunkCounter {
-    std::atomic<std::size_t> next{0};
-  };
-  std::unique_ptr<ChunkCounter[]> home_next;  // one per thread; reset before each region (begin_region)
-  void process_chunks(const StepContext& ctx);  // every thread of the region: the contacts, home chunks first
   // Per-thread partial results of a parallel region, combined in thread order after it.
   std::vector<Real> thread_m2;
   Real max_displacement() const {  // over thread_m2, keeping a NaN
