@@ -12,6 +12,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include <fmt/format.h>
+
 #include "bench_common.hpp"
 
 using namespace granum;
@@ -116,10 +118,11 @@ int main(int argc, char** argv) {
     if (stage == 0) sim.steps(n_steps);
     else quenched_steps(sim, n_steps);
     const double ts = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    // (after a quenched stage the bodies were just stopped: their mean speed says nothing)
     std::fprintf(stderr, "[settle] %zu seeds, %ld steps at dt %.3g s (shear modulus / %.3g) = %.3g s simulated in "
-                 "%.1f s: %.2f contacts/sphere, mean speed %.3g m/s\n",
+                 "%.1f s: %.2f contacts/sphere%s\n",
                  sim.state().bodies.size(), n_steps, sim.dt(), factor, sim.time(), ts, contacts_per_sphere(sim),
-                 mean_speed(sim));
+                 stage == 0 ? fmt::format(", mean speed {:.3g} m/s", mean_speed(sim)).c_str() : ", quenched");
     snap = snapshot(sim);
   }
   for (long th : threads) {
@@ -129,8 +132,8 @@ int main(int argc, char** argv) {
     Simulation sim(wheat_setup(d));
     for (std::size_t k = 0; k < snap.x.size(); ++k) sim.add_body(0, snap.x[k], snap.q[k], Vec3::Zero());
     quenched_steps(sim, relax);
-    std::fprintf(stderr, "[relax] %ld steps at the real stiffness: %.2f contacts/sphere, mean speed %.3g m/s\n", relax,
-                 contacts_per_sphere(sim), mean_speed(sim));
+    std::fprintf(stderr, "[relax] %ld quenched steps at the real stiffness: %.2f contacts/sphere\n", relax,
+                 contacts_per_sphere(sim));
     const auto t0 = std::chrono::steady_clock::now();
     sim.steps(steps);
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
