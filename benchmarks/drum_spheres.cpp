@@ -8,7 +8,6 @@
 //   drum_spheres [--sizes 10000,60000] [--threads 1,2] [--steps 20000] [--settle-steps 5000] [--warm 200] [--chunk 2048]
 #include <chrono>
 #include <cstdio>
-#include <sstream>
 
 #include "bench_common.hpp"
 

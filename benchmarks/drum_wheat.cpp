@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <sstream>
 
 #include <fmt/format.h>
 
@@ -73,6 +72,11 @@ double mean_speed(const Simulation& sim) {
   return v.empty() ? 0.0 : s / static_cast<double>(v.size());
 }
 
+// The snapshot's seeds, at rest, into a fresh simulation (the next, stiffer settling stage or a timed run).
+void add_at_rest(Simulation& sim, const Snapshot& snap) {
+  for (std::size_t k = 0; k < snap.x.size(); ++k) sim.add_body(0, snap.x[k], snap.q[k], Vec3::Zero());
+}
+
 // Steps with every body stopped each 250 steps (quenching): takes out the elastic energy that a stiffer copy of a
 // softer bed releases, which e = 0.4 alone would damp only over many bounces.
 void quenched_steps(Simulation& sim, long n) {
@@ -113,7 +117,7 @@ int main(int argc, char** argv) {
     if (stage == 0)
       for (const Vec3& p : wheat_lattice(ds, static_cast<std::size_t>(seeds))) sim.add_body(0, p, along_y, Vec3::Zero());
     else
-      for (std::size_t k = 0; k < snap.x.size(); ++k) sim.add_body(0, snap.x[k], snap.q[k], Vec3::Zero());
+      add_at_rest(sim, snap);
     const auto t0 = std::chrono::steady_clock::now();
     if (stage == 0) sim.steps(n_steps);
     else quenched_steps(sim, n_steps);
@@ -130,7 +134,7 @@ int main(int argc, char** argv) {
     DrumSpec d;
     d.threads = static_cast<int>(th);
     Simulation sim(wheat_setup(d));
-    for (std::size_t k = 0; k < snap.x.size(); ++k) sim.add_body(0, snap.x[k], snap.q[k], Vec3::Zero());
+    add_at_rest(sim, snap);
     quenched_steps(sim, relax);
     std::fprintf(stderr, "[relax] %ld quenched steps at the real stiffness: %.2f contacts/sphere\n", relax,
                  contacts_per_sphere(sim));
