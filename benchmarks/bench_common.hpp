@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "granum/core/malloc_policy.hpp"
 #include "granum/engine/integrators.hpp"
 #include "granum/engine/simulation.hpp"
 #include "granum/engine/walls/drum.hpp"

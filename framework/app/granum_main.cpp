@@ -8,6 +8,7 @@
 
 #include "cli_common.hpp"
 #include "granum/campaign/mpi_context.hpp"
+#include "granum/core/malloc_policy.hpp"
 #include "granum/diagnostics.hpp"
 #include "granum/study/study_cli.hpp"
 #include "granum/trace/trace_cli.hpp"
@@ -45,6 +46,7 @@ int main(int argc, char** argv) {
   if (!std::getenv("OMP_WAIT_POLICY") && setenv("OMP_WAIT_POLICY", "PASSIVE", 1) == 0) {
     execv("/proc/self/exe", argv);  // returns only on failure: then go on with the default policy
   }
+  pin_malloc_mmap_threshold();
   cli::Args a;
   std::string level = "info";
   for (int i = 1; i < argc; ++i) {
