@@ -1,6 +1,7 @@
 // Kernel micro-benchmarks (Google Benchmark): the fused Hertz-Mindlin + CDT contact kernel (contacts/s), the
 // neighbour rebuild (linked cells + Verlet pairs + wall candidates + history merge + CSR) on a 10 000-sphere drum
-// lattice, and the analytic drum wall (candidate search, exact geometry).
+// lattice, the analytic drum wall (candidate search, exact geometry) and the Euler step of 9000 wheat clumps
+// (translation + midpoint rotation: the integrator's share of a drum_wheat step).
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -113,5 +114,38 @@ void BM_DrumWall(benchmark::State& state) {
 BENCHMARK(BM_DrumWall)->Arg(0)->Arg(1);
 
 }  // namespace
+
+// 9000 seven-sphere wheat clumps (principal moments of the benchmark seed, the axial one about x: I_y = I_z)
+// at random orientations, spinning at ~10 rad/s with small forces and torques; arg 0: I_y, I_z two ulps apart (as
+// a voxel integration may give them), arg 1: exactly axisymmetric, arg 2: isotropic (the spheres' one-quaternion
+// path, for scale).
+void BM_ClumpEuler(benchmark::State& state) {
+  const std::size_t n = 9000;
+  const Real dt = 6.5e-6, m = 4.6e-5;
+  Vec3 inertia(2.1e-11, 1.31e-10, 1.31e-10);
+  if (state.range(0) == 0) inertia.z() = std::nextafter(std::nextafter(inertia.z(), 1.0), 1.0);
+  if (state.range(0) == 2) inertia = Vec3::Constant(inertia.y());
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<Real> u(-1, 1);
+  BodyArrays b;
+  for (std::size_t k = 0; k < n; ++k) {
+    b.x.emplace_back(0.05 * u(rng), 0.02 * u(rng), 0.05 * u(rng));
+    b.v.emplace_back(0.05 * u(rng), 0.05 * u(rng), 0.05 * u(rng));
+    b.q.push_back(Quat(u(rng), u(rng), u(rng), u(rng)).normalized());
+    b.mass.push_back(m);
+    b.inertia.push_back(inertia);
+    b.L.push_back(inertia.cwiseProduct(Vec3(u(rng), u(rng), u(rng)) * 10.0));
+    b.omega.push_back(Vec3::Zero());
+    b.force.push_back(m * Vec3(u(rng), u(rng), u(rng)));
+    b.torque.push_back(1e-9 * Vec3(u(rng), u(rng), u(rng)));
+  }
+  const EulerIntegrator euler;
+  for (auto _ : state) {
+    euler.post_force(b, dt, 0, n);
+    benchmark::DoNotOptimize(b.q.data());
+  }
+  state.counters["bodies/s"] = benchmark::Counter(static_cast<double>(state.iterations() * n), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_ClumpEuler)->Arg(0)->Arg(1)->Arg(2);
 
 BENCHMARK_MAIN();

@@ -1,6 +1,7 @@
 // Euler and velocity-Verlet integration of rigid bodies (translation + rotation by angular momentum).
 #include "granum/engine/integrators.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace granum {
@@ -39,10 +40,16 @@ inline bool isotropic(const Vec3& I) { return I.x() == I.y() && I.y() == I.z(); 
 
 // The per-body functions, inlined into the integrator loops (out-of-line calls serialised the bodies' independent
 // dependency chains: ~12 % of a drum step); the exported functions below wrap them.
+// omega = R diag(1/I) R^T L with the two rotations done on the quaternion (q^-1 L q, then back): about 40 % fewer
+// instructions than forming R and two matrix products, and the inverse moments come in (computed once per body
+// and step) instead of three divisions per call. BM_ClumpEuler measures it (docs/performance.md, session 6).
+[[gnu::always_inline]] inline Vec3 omega_from_inverse(const Quat& q, const Vec3& inv_I, const Vec3& L) {
+  return q * (q.conjugate() * L).cwiseProduct(inv_I);
+}
+
 [[gnu::always_inline]] inline Vec3 omega_of(const Quat& q, const Vec3& I, const Vec3& L) {
   if (isotropic(I)) return L / I.x();
-  const Mat3 R = q.toRotationMatrix();
-  return R * (R.transpose() * L).cwiseQuotient(I);
+  return omega_from_inverse(q, I.cwiseInverse(), L);
 }
 
 [[gnu::always_inline]] inline Vec3 rotate(Quat& q, const Vec3& I, const Vec3& L, Real dt) {
@@ -52,12 +59,47 @@ inline bool isotropic(const Vec3& I) { return I.x() == I.y() && I.y() == I.z(); 
     return w;
   }
   // Midpoint rule: omega at the orientation half a step ahead, then the full step from q.
-  const Vec3 w0 = omega_of(q, I, L);
+  const Vec3 inv_I = I.cwiseInverse();
+  const Vec3 w0 = omega_from_inverse(q, inv_I, L);
   Quat qh = q;
   advance(qh, w0, 0.5 * dt);
-  const Vec3 wh = omega_of(qh, I, L);
+  const Vec3 wh = omega_from_inverse(qh, inv_I, L);
   advance(q, wh, dt);
-  return omega_of(q, I, L);
+  return omega_from_inverse(q, inv_I, L);
+}
+
+// rotate() for bodies [begin, end), in groups of kGroup bodies taken stage by stage (each stage of the midpoint
+// rule for the whole group, then the next). One body's rotation is a chain of ~250 dependent operations, too long
+// for the out-of-order window to overlap the next body's: body by body, the clumps' rotation ran at the chain's
+// latency (BM_ClumpEuler). The operations on each body are exactly rotate()'s, so the result is the same bit for bit.
+void rotate_range(BodyArrays& b, Real dt, std::size_t begin, std::size_t end) {
+  constexpr std::size_t kGroup = 8;
+  Vec3 inv_I[kGroup], w[kGroup];
+  Quat qh[kGroup];
+  bool iso[kGroup];
+  for (std::size_t g = begin; g < end; g += kGroup) {
+    const std::size_t n = std::min(kGroup, end - g);
+    for (std::size_t k = 0; k < n; ++k) {
+      const Vec3& I = b.inertia[g + k];
+      iso[k] = isotropic(I);
+      if (iso[k]) {
+        w[k] = b.L[g + k] / I.x();
+      } else {
+        inv_I[k] = I.cwiseInverse();
+        w[k] = omega_from_inverse(b.q[g + k], inv_I[k], b.L[g + k]);
+      }
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      if (iso[k]) continue;
+      qh[k] = b.q[g + k];
+      advance(qh[k], w[k], 0.5 * dt);
+    }
+    for (std::size_t k = 0; k < n; ++k)
+      if (!iso[k]) w[k] = omega_from_inverse(qh[k], inv_I[k], b.L[g + k]);
+    for (std::size_t k = 0; k < n; ++k) advance(b.q[g + k], w[k], dt);
+    for (std::size_t k = 0; k < n; ++k)
+      b.omega[g + k] = iso[k] ? w[k] : omega_from_inverse(b.q[g + k], inv_I[k], b.L[g + k]);
+  }
 }
 
 }  // namespace
@@ -66,8 +108,7 @@ Vec3 body_omega(const Quat& q, const Vec3& inertia, const Vec3& L) { return omeg
 
 Vec3 body_angular_momentum(const Quat& q, const Vec3& inertia, const Vec3& omega) {
   if (isotropic(inertia)) return omega * inertia.x();
-  const Mat3 R = q.toRotationMatrix();
-  return R * (R.transpose() * omega).cwiseProduct(inertia);
+  return q * (q.conjugate() * omega).cwiseProduct(inertia);
 }
 
 Vec3 rotate_body(Quat& q, const Vec3& inertia, const Vec3& L, Real dt) { return rotate(q, inertia, L, dt); }
@@ -79,8 +120,8 @@ void EulerIntegrator::post_force(BodyArrays& b, Real dt, std::size_t begin, std:
     b.v[i] += b.force[i] * (dt / b.mass[i]);
     b.x[i] += b.v[i] * dt;
     b.L[i] += b.torque[i] * dt;
-    b.omega[i] = rotate(b.q[i], b.inertia[i], b.L[i], dt);
   }
+  rotate_range(b, dt, begin, end);
 }
 
 void VelocityVerletIntegrator::pre_force(BodyArrays& b, Real dt, std::size_t begin, std::size_t end) const {
@@ -89,8 +130,8 @@ void VelocityVerletIntegrator::pre_force(BodyArrays& b, Real dt, std::size_t beg
     b.v[i] += b.force[i] * (h / b.mass[i]);
     b.x[i] += b.v[i] * dt;
     b.L[i] += b.torque[i] * h;
-    b.omega[i] = rotate(b.q[i], b.inertia[i], b.L[i], dt);
   }
+  rotate_range(b, dt, begin, end);
 }
 
 void VelocityVerletIntegrator::post_force(BodyArrays& b, Real dt, std::size_t begin, std::size_t end) const {
