@@ -178,7 +178,6 @@ void Simulation::Impl::rebuild_bin() {
   const auto& sp = st.spheres;
   const std::size_t n = sp.size();
   pair_blocks = 0;
-  block_start.assign(1, 0);
   if (n <= 1) return;
   Vec3 lo = Vec3::Constant(std::numeric_limits<Real>::infinity()), hi = -lo;
   bool finite = true;
@@ -232,72 +231,60 @@ void Simulation::Impl::rebuild_bin() {
   }
   // pairs, found from the lower sphere index, in blocks of consecutive i (deterministic concatenation)
   pair_blocks = std::max<std::size_t>(1, std::min<std::size_t>(n / 256 + 1, 64 * static_cast<std::size_t>(threads)));
-  block_start.assign(pair_blocks + 1, 0);
+  block_pairs.resize(pair_blocks);
   pair_block_size = (n + pair_blocks - 1) / pair_blocks;
 }
 
-std::size_t Simulation::Impl::block_pairs_of(std::size_t bk, std::vector<Index>& js, Index* out_i, Index* out_j) const {
+void Simulation::Impl::rebuild_pairs() {
   const auto& sp = st.spheres;
   const std::size_t n = sp.size();
   const int* dims = grid_dims;
-  const std::size_t i0 = bk * pair_block_size, i1 = std::min(n, i0 + pair_block_size);
-  std::size_t count = 0;
-  for (std::size_t i = i0; i < i1; ++i) {
-    const Index cid = sphere_cell[i];
-    const int cz = cid % dims[2], cy = (cid / dims[2]) % dims[1], cx = cid / (dims[2] * dims[1]);
-    const Vec3 xi = sp.x[i];
-    const Real ri = sp.radius[i];
-    const Index bi = sp.body[i];
-    js.clear();
-    for (int ax = std::max(cx - 1, 0); ax <= std::min(cx + 1, dims[0] - 1); ++ax)
-      for (int ay = std::max(cy - 1, 0); ay <= std::min(cy + 1, dims[1] - 1); ++ay)
-        for (int az = std::max(cz - 1, 0); az <= std::min(cz + 1, dims[2] - 1); ++az) {
-          const std::size_t cc = (static_cast<std::size_t>(ax) * dims[1] + ay) * dims[2] + az;
-          for (Index q = cell_start[cc]; q < cell_start[cc + 1]; ++q) {
-            const Index j = cell_items[static_cast<std::size_t>(q)];
-            if (j <= static_cast<Index>(i) || sp.body[static_cast<std::size_t>(j)] == bi) continue;
-            const Real cut = ri + sp.radius[static_cast<std::size_t>(j)] + skin;
-            if ((sp.x[static_cast<std::size_t>(j)] - xi).squaredNorm() < cut * cut) js.push_back(j);
+#pragma omp for schedule(dynamic)
+  for (std::size_t bk = 0; bk < pair_blocks; ++bk) {
+    auto& out = block_pairs[bk];
+    out.clear();
+    std::vector<Index> js;
+    const std::size_t i0 = bk * pair_block_size, i1 = std::min(n, i0 + pair_block_size);
+    for (std::size_t i = i0; i < i1; ++i) {
+      const Index cid = sphere_cell[i];
+      const int cz = cid % dims[2], cy = (cid / dims[2]) % dims[1], cx = cid / (dims[2] * dims[1]);
+      const Vec3 xi = sp.x[i];
+      const Real ri = sp.radius[i];
+      const Index bi = sp.body[i];
+      js.clear();
+      for (int ax = std::max(cx - 1, 0); ax <= std::min(cx + 1, dims[0] - 1); ++ax)
+        for (int ay = std::max(cy - 1, 0); ay <= std::min(cy + 1, dims[1] - 1); ++ay)
+          for (int az = std::max(cz - 1, 0); az <= std::min(cz + 1, dims[2] - 1); ++az) {
+            const std::size_t cc = (static_cast<std::size_t>(ax) * dims[1] + ay) * dims[2] + az;
+            for (Index q = cell_start[cc]; q < cell_start[cc + 1]; ++q) {
+              const Index j = cell_items[static_cast<std::size_t>(q)];
+              if (j <= static_cast<Index>(i) || sp.body[static_cast<std::size_t>(j)] == bi) continue;
+              const Real cut = ri + sp.radius[static_cast<std::size_t>(j)] + skin;
+              if ((sp.x[static_cast<std::size_t>(j)] - xi).squaredNorm() < cut * cut) js.push_back(j);
+            }
           }
-        }
-    if (out_i) {
       std::sort(js.begin(), js.end());
-      for (Index j : js) {
-        out_i[count] = static_cast<Index>(i);
-        out_j[count++] = j;
-      }
-    } else {
-      count += js.size();
+      for (Index j : js) out.emplace_back(static_cast<Index>(i), j);
     }
   }
-  return count;
-}
-
-void Simulation::Impl::rebuild_pairs() {
-  // Two passes over the same blocks: count, then write each block's pairs at its offset of the new lists. The
-  // lists are allocated once, on the master thread, at their final size: growing per-block lists in the worker
-  // threads' malloc arenas (the earlier design) left those arenas fragmented, and the peak RSS grew with every
-  // rebuild (see docs/performance.md, session 6).
-  std::vector<Index>& js = scratch[static_cast<std::size_t>(thread_id())].js;
-#pragma omp for schedule(dynamic)
-  for (std::size_t bk = 0; bk < pair_blocks; ++bk) block_start[bk + 1] = block_pairs_of(bk, js, nullptr, nullptr);
-#pragma omp master
-  {
-    for (std::size_t bk = 0; bk < pair_blocks; ++bk) block_start[bk + 1] += block_start[bk];
-    new_pi.resize(block_start[pair_blocks]);
-    new_pj.resize(block_start[pair_blocks]);
-  }
-#pragma omp barrier
-#pragma omp for schedule(dynamic)
-  for (std::size_t bk = 0; bk < pair_blocks; ++bk)
-    block_pairs_of(bk, js, new_pi.data() + block_start[bk], new_pj.data() + block_start[bk]);
 }
 
 void Simulation::Impl::rebuild_merge() {
   const auto& sp = st.spheres;
-  std::vector<Index> npi = std::move(new_pi), npj = std::move(new_pj);  // the new pair lists (rebuild_pairs)
-  new_pi.clear();
-  new_pj.clear();
+  std::vector<Index> npi, npj;
+  {
+    std::size_t total = 0;
+    for (std::size_t bk = 0; bk < pair_blocks; ++bk) total += block_pairs[bk].size();
+    npi.reserve(total);
+    npj.reserve(total);
+    for (std::size_t bk = 0; bk < pair_blocks; ++bk) {
+      for (auto& pr : block_pairs[bk]) {
+        npi.push_back(pr.first);
+        npj.push_back(pr.second);
+      }
+      std::vector<std::pair<Index, Index>>().swap(block_pairs[bk]);  // release: lowers the peak memory of the next rebuild
+    }
+  }
   // wall candidates
   std::vector<WallCandidate> nwc;
   std::vector<std::size_t> nwb(wall_ptrs.size() + 1, 0);
@@ -814,7 +801,6 @@ Simulation::Simulation(SimulationSetup setup) : p_(std::make_unique<Impl>()) {
     sc.out.resize(static_cast<std::size_t>(m.chunk));
     sc.slot.resize(static_cast<std::size_t>(m.chunk));
     sc.hist.resize(static_cast<std::size_t>(m.chunk) * static_cast<std::size_t>(m.H));
-    sc.js.reserve(256);  // one sphere's neighbours in the pair search; reserved here, on the master thread
   }
   m.rng.seed(s.seed);
   m.fill_view();

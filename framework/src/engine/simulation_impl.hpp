@@ -28,7 +28,6 @@ struct Scratch {
   std::vector<Real> hist;
   std::vector<Index> slot;
   std::vector<WallContactGeom> geom;  // wall geometry of a chunk's candidates, widened to whole spheres
-  std::vector<Index> js;              // the pair search's partners of one sphere
 };
 
 inline int thread_id() {
@@ -128,10 +127,7 @@ struct Simulation::Impl {
   std::vector<Scratch> scratch;
   // linked cells
   std::vector<Index> cell_start, cell_items, sphere_cell;
-  // pair search in blocks of consecutive i (deterministic concatenation): block bk's pairs start at block_start[bk]
-  // of new_pi / new_pj, the lists under construction (rebuild_pairs -> rebuild_merge)
-  std::vector<std::size_t> block_start;
-  std::vector<Index> new_pi, new_pj;
+  std::vector<std::vector<std::pair<Index, Index>>> block_pairs;
   // insertion hash
   std::unordered_map<std::uint64_t, std::vector<Index>> ins_hash;
   long long ins_hash_step = -1;
@@ -191,9 +187,6 @@ struct Simulation::Impl {
   void rebuild();                        // rebuild_bin + rebuild_pairs (own region) + rebuild_merge
   void rebuild_bin();                    // serial: grid, sphere cells
   void rebuild_pairs();                  // every thread of a region (or serially outside one): pair search
-  // Pairs (i < j, other body, within the cutoff) of block bk's spheres, i-major and j-sorted: counted, or also
-  // written to out_i / out_j when given. js: the caller thread's buffer.
-  std::size_t block_pairs_of(std::size_t bk, std::vector<Index>& js, Index* out_i, Index* out_j) const;
   void rebuild_merge();                  // serial: pair list, wall candidates, history carried over, CSR lists
   void build_csr();                      // per-sphere (slot, role) lists from pi, pj, wc (rebuild, restore)
   void define_domain();                  // bounding box of the walls and the bed for the domain check
