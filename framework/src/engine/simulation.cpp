@@ -229,6 +229,14 @@ void Simulation::Impl::rebuild_bin() {
     std::vector<Index> fill(cell_start.begin(), cell_start.end() - 1);
     for (std::size_t i = 0; i < n; ++i) cell_items[static_cast<std::size_t>(fill[static_cast<std::size_t>(sphere_cell[i])]++)] = static_cast<Index>(i);
   }
+  // The pair search reads its candidates' centre, radius and body in cell order, from these copies: contiguous
+  // loads instead of a gather through cell_items per candidate (most candidates are rejected: ~45 per pair found
+  // in the wheat drum). Released after the search.
+  cell_sphere.resize(n);
+  for (std::size_t q = 0; q < n; ++q) {
+    const std::size_t j = static_cast<std::size_t>(cell_items[q]);
+    cell_sphere[q] = CellSphere{sp.x[j].x(), sp.x[j].y(), sp.x[j].z(), sp.radius[j], sp.body[j], static_cast<Index>(j)};
+  }
   // pairs, found from the lower sphere index, in blocks of consecutive i (deterministic concatenation)
   pair_blocks = std::max<std::size_t>(1, std::min<std::size_t>(n / 256 + 1, 64 * static_cast<std::size_t>(threads)));
   block_pairs.resize(pair_blocks);
@@ -252,17 +260,20 @@ void Simulation::Impl::rebuild_pairs() {
       const Real ri = sp.radius[i];
       const Index bi = sp.body[i];
       js.clear();
+      // the three cells along z of each (x, y) column are consecutive in cell order: one range of candidates
+      const int z0 = std::max(cz - 1, 0), z1 = std::min(cz + 1, dims[2] - 1);
       for (int ax = std::max(cx - 1, 0); ax <= std::min(cx + 1, dims[0] - 1); ++ax)
-        for (int ay = std::max(cy - 1, 0); ay <= std::min(cy + 1, dims[1] - 1); ++ay)
-          for (int az = std::max(cz - 1, 0); az <= std::min(cz + 1, dims[2] - 1); ++az) {
-            const std::size_t cc = (static_cast<std::size_t>(ax) * dims[1] + ay) * dims[2] + az;
-            for (Index q = cell_start[cc]; q < cell_start[cc + 1]; ++q) {
-              const Index j = cell_items[static_cast<std::size_t>(q)];
-              if (j <= static_cast<Index>(i) || sp.body[static_cast<std::size_t>(j)] == bi) continue;
-              const Real cut = ri + sp.radius[static_cast<std::size_t>(j)] + skin;
-              if ((sp.x[static_cast<std::size_t>(j)] - xi).squaredNorm() < cut * cut) js.push_back(j);
-            }
+        for (int ay = std::max(cy - 1, 0); ay <= std::min(cy + 1, dims[1] - 1); ++ay) {
+          const std::size_t col = (static_cast<std::size_t>(ax) * dims[1] + ay) * dims[2];
+          const Index q1 = cell_start[col + static_cast<std::size_t>(z1) + 1];
+          for (Index q = cell_start[col + static_cast<std::size_t>(z0)]; q < q1; ++q) {
+            const CellSphere& c = cell_sphere[static_cast<std::size_t>(q)];
+            if (c.index <= static_cast<Index>(i) || c.body == bi) continue;
+            const Real cut = ri + c.r + skin;
+            const Real dx = c.x - xi.x(), dy = c.y - xi.y(), dz = c.z - xi.z();
+            if (dx * dx + dy * dy + dz * dz < cut * cut) js.push_back(c.index);
           }
+        }
       std::sort(js.begin(), js.end());
       for (Index j : js) out.emplace_back(static_cast<Index>(i), j);
     }
@@ -271,6 +282,7 @@ void Simulation::Impl::rebuild_pairs() {
 
 void Simulation::Impl::rebuild_merge() {
   const auto& sp = st.spheres;
+  std::vector<CellSphere>().swap(cell_sphere);  // the search's copies (rebuild_bin): not kept between rebuilds
   std::vector<Index> npi, npj;
   {
     std::size_t total = 0;

@@ -127,6 +127,11 @@ struct Simulation::Impl {
   std::vector<Scratch> scratch;
   // linked cells
   std::vector<Index> cell_start, cell_items, sphere_cell;
+  struct CellSphere {  // a sphere's data for the pair search, in cell order (cell_items)
+    Real x, y, z, r;
+    Index body, index;
+  };
+  std::vector<CellSphere> cell_sphere;
   std::vector<std::vector<std::pair<Index, Index>>> block_pairs;
   // insertion hash
   std::unordered_map<std::uint64_t, std::vector<Index>> ins_hash;
