@@ -169,6 +169,15 @@ inline std::string arg_value(int argc, char** argv, const char* key, const std::
   return def;
 }
 
+// "1e-3,2e-3" -> {1e-3, 2e-3}
+inline std::vector<double> real_list(const std::string& s) {
+  std::vector<double> v;
+  std::stringstream ss(s);
+  std::string t;
+  while (std::getline(ss, t, ',')) v.push_back(std::stod(t));
+  return v;
+}
+
 // "1,2,2" -> {1, 2, 2}
 inline std::vector<long> long_list(const std::string& s) {
   std::vector<long> v;

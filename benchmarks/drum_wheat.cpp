@@ -7,7 +7,7 @@
 // steps (quenching): the elastic energy the stiffer copy releases would otherwise throw the bed apart.
 // Reports simulated seconds per wall-clock hour and sphere-steps/s; one JSON line per thread count.
 //   drum_wheat [--seeds 9000] [--threads 1,2] [--steps 1000] [--settle-steps 6000] [--soften 100] [--relax-steps 2000]
-//              [--skin 0.46e-3]
+//              [--skin 0.46e-3[,...]]   (each skin is timed with each thread count)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -97,15 +97,15 @@ void quenched_steps(Simulation& sim, long n) {
 int main(int argc, char** argv) {
   check_args(argc, argv, {"--seeds", "--threads", "--steps", "--settle-steps", "--soften", "--relax-steps", "--skin"},
              "drum_wheat [--seeds 9000] [--threads 1,2] [--steps 1000] [--settle-steps 6000] [--soften 100] "
-             "[--relax-steps 2000] [--skin 0.46e-3]");
+             "[--relax-steps 2000] [--skin 0.46e-3[,...]]");
   pin_malloc_mmap_threshold();  // as the granum program does: the peak RSS stays flat over rebuilds
   const long seeds = std::stol(arg_value(argc, argv, "--seeds", "9000"));
   const long steps = std::stol(arg_value(argc, argv, "--steps", "1000"));
   const long settle = std::stol(arg_value(argc, argv, "--settle-steps", "6000"));
   const Real soften = std::stod(arg_value(argc, argv, "--soften", "100"));
   const long relax = std::stol(arg_value(argc, argv, "--relax-steps", "2000"));
-  // Verlet skin of the timed runs, m (0.46 mm = 0.4 smallest sphere diameter; settling keeps that one)
-  const Real skin = std::stod(arg_value(argc, argv, "--skin", "0.46e-3"));
+  // Verlet skins of the timed runs, m (0.46 mm = 0.4 smallest sphere diameter; settling keeps that one)
+  const std::vector<double> skins = real_list(arg_value(argc, argv, "--skin", "0.46e-3"));
   const std::vector<long> threads = long_list(arg_value(argc, argv, "--threads", "1,2"));
   const Quat along_y(Eigen::AngleAxis<Real>(0.5 * kPi, Vec3::UnitZ()));  // body x -> world y
   // Settling in stages of decreasing softness (soften, then its square root): each stage starts at rest from the
@@ -135,38 +135,40 @@ int main(int argc, char** argv) {
                  stage == 0 ? fmt::format(", mean speed {:.3g} m/s", mean_speed(sim)).c_str() : ", quenched");
     snap = snapshot(sim);
   }
-  for (long th : threads) {
-    reset_peak_rss();
-    DrumSpec d;
-    d.threads = static_cast<int>(th);
-    Simulation sim(wheat_setup(d, skin));
-    add_at_rest(sim, snap);
-    quenched_steps(sim, relax);
-    std::fprintf(stderr, "[relax] %ld quenched steps at the real stiffness: %.2f contacts/sphere\n", relax,
-                 contacts_per_sphere(sim));
-    const long long rebuilds_before = sim.n_rebuilds();
-    const auto t0 = std::chrono::steady_clock::now();
-    sim.steps(steps);
-    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const std::size_t ns = sim.state().spheres.size(), nb = sim.state().bodies.size();
-    const long long rebuilds = sim.n_rebuilds() - rebuilds_before;
-    const double pairs = static_cast<double>(sim.n_neighbour_pairs()) / static_cast<double>(ns);
-    const double sim_s = static_cast<double>(steps) * sim.dt();
-    const double per_hour = sim_s / el * 3600.0;
-    const double rate = static_cast<double>(ns) * static_cast<double>(steps) / el;
-    const double cps = contacts_per_sphere(sim);
-    const double bps = 1024.0 * static_cast<double>(peak_rss_kib()) / static_cast<double>(ns);
-    const double ccd_hours = 13.0 * 5.0 / per_hour;  // the paper's CCD: 13 runs of 5 s simulated
-    std::printf("drum_wheat seeds=%zu spheres=%zu threads=%ld dt=%.3g s steps=%ld: %.2f s, %.3e sphere-steps/s, "
-                "%.1f simulated s per wall-clock hour (13-run CCD of 5 s: %.1f h), %.2f contacts/sphere, "
-                "peak RSS %.0f B/sphere, skin %.3g mm: %.2f neighbour pairs/sphere, %lld rebuilds\n",
-                nb, ns, th, sim.dt(), steps, el, rate, per_hour, ccd_hours, cps, bps, skin * 1e3, pairs, rebuilds);
-    std::printf("JSON {\"bench\":\"drum_wheat\",\"seeds\":%zu,\"spheres\":%zu,\"threads\":%ld,\"dt\":%.4g,"
-                "\"steps\":%ld,\"seconds\":%.4f,\"sphere_steps_per_s\":%.5e,\"simulated_s_per_hour\":%.3f,"
-                "\"ccd_hours\":%.2f,\"contacts_per_sphere\":%.3f,\"peak_rss_bytes_per_sphere\":%.1f,\"skin_m\":%.4g,"
-                "\"pairs_per_sphere\":%.3f,\"rebuilds\":%lld}\n",
-                nb, ns, th, sim.dt(), steps, el, rate, per_hour, ccd_hours, cps, bps, skin, pairs, rebuilds);
-    std::fflush(stdout);
+  for (const Real skin : skins) {
+    for (long th : threads) {
+      reset_peak_rss();
+      DrumSpec d;
+      d.threads = static_cast<int>(th);
+      Simulation sim(wheat_setup(d, skin));
+      add_at_rest(sim, snap);
+      quenched_steps(sim, relax);
+      std::fprintf(stderr, "[relax] %ld quenched steps at the real stiffness: %.2f contacts/sphere\n", relax,
+                   contacts_per_sphere(sim));
+      const long long rebuilds_before = sim.n_rebuilds();
+      const auto t0 = std::chrono::steady_clock::now();
+      sim.steps(steps);
+      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const std::size_t ns = sim.state().spheres.size(), nb = sim.state().bodies.size();
+      const long long rebuilds = sim.n_rebuilds() - rebuilds_before;
+      const double pairs = static_cast<double>(sim.n_neighbour_pairs()) / static_cast<double>(ns);
+      const double sim_s = static_cast<double>(steps) * sim.dt();
+      const double per_hour = sim_s / el * 3600.0;
+      const double rate = static_cast<double>(ns) * static_cast<double>(steps) / el;
+      const double cps = contacts_per_sphere(sim);
+      const double bps = 1024.0 * static_cast<double>(peak_rss_kib()) / static_cast<double>(ns);
+      const double ccd_hours = 13.0 * 5.0 / per_hour;  // the paper's CCD: 13 runs of 5 s simulated
+      std::printf("drum_wheat seeds=%zu spheres=%zu threads=%ld dt=%.3g s steps=%ld: %.2f s, %.3e sphere-steps/s, "
+                  "%.1f simulated s per wall-clock hour (13-run CCD of 5 s: %.1f h), %.2f contacts/sphere, "
+                  "peak RSS %.0f B/sphere, skin %.3g mm: %.2f neighbour pairs/sphere, %lld rebuilds\n",
+                  nb, ns, th, sim.dt(), steps, el, rate, per_hour, ccd_hours, cps, bps, skin * 1e3, pairs, rebuilds);
+      std::printf("JSON {\"bench\":\"drum_wheat\",\"seeds\":%zu,\"spheres\":%zu,\"threads\":%ld,\"dt\":%.4g,"
+                  "\"steps\":%ld,\"seconds\":%.4f,\"sphere_steps_per_s\":%.5e,\"simulated_s_per_hour\":%.3f,"
+                  "\"ccd_hours\":%.2f,\"contacts_per_sphere\":%.3f,\"peak_rss_bytes_per_sphere\":%.1f,\"skin_m\":%.4g,"
+                  "\"pairs_per_sphere\":%.3f,\"rebuilds\":%lld}\n",
+                  nb, ns, th, sim.dt(), steps, el, rate, per_hour, ccd_hours, cps, bps, skin, pairs, rebuilds);
+      std::fflush(stdout);
+    }
   }
   return 0;
 }
