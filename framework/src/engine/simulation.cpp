@@ -315,16 +315,23 @@ void Simulation::Impl::rebuild_merge() {
     nwc.insert(nwc.end(), tmp.begin(), tmp.end());
     nwb[w + 1] = nwc.size();
   }
-  // carry history over by merging sorted keys
+  // carry history over by merging sorted keys, into the compact per-chunk layout of the new slots (in slot order)
   const std::size_t NP = npi.size(), NS = NP + nwc.size();
-  std::vector<Real> nh(NS * static_cast<std::size_t>(H), 0.0);
+  std::vector<std::int32_t> noidx(NS, -1);
+  std::vector<std::vector<Real>> nch((NS >> chunk_shift) + 1);
   if (H > 0) {
     const std::size_t h = static_cast<std::size_t>(H);
+    const auto carry = [&](std::size_t old_slot, std::size_t new_slot) {
+      const Real* src = history_of(old_slot);
+      if (!src) return;
+      auto& dst = nch[new_slot >> chunk_shift];
+      noidx[new_slot] = static_cast<std::int32_t>(dst.size() / h);
+      dst.insert(dst.end(), src, src + h);
+    };
     std::size_t a = 0;
     for (std::size_t k = 0; k < NP; ++k) {
       while (a < pi.size() && key_less(pi[a], pj[a], npi[k], npj[k])) ++a;
-      if (a < pi.size() && pi[a] == npi[k] && pj[a] == npj[k])
-        std::copy_n(hist.begin() + static_cast<std::ptrdiff_t>(a * h), h, nh.begin() + static_cast<std::ptrdiff_t>(k * h));
+      if (a < pi.size() && pi[a] == npi[k] && pj[a] == npj[k]) carry(a, k);
     }
     if (!wall_begin.empty()) {
       for (std::size_t w = 0; w < wall_ptrs.size(); ++w) {
@@ -332,9 +339,7 @@ void Simulation::Impl::rebuild_merge() {
         const std::size_t oe = wall_begin[w + 1];
         for (std::size_t k = nwb[w]; k < nwb[w + 1]; ++k) {
           while (o < oe && key_less(wc[o].sphere, wc[o].feature, nwc[k].sphere, nwc[k].feature)) ++o;
-          if (o < oe && wc[o].sphere == nwc[k].sphere && wc[o].feature == nwc[k].feature)
-            std::copy_n(hist.begin() + static_cast<std::ptrdiff_t>((P() + o) * h), h,
-                        nh.begin() + static_cast<std::ptrdiff_t>((NP + k) * h));
+          if (o < oe && wc[o].sphere == nwc[k].sphere && wc[o].feature == nwc[k].feature) carry(P() + o, NP + k);
         }
       }
     }
@@ -343,8 +348,8 @@ void Simulation::Impl::rebuild_merge() {
   pj.swap(npj);
   wc.swap(nwc);
   wall_begin.swap(nwb);
-  hist.swap(nh);
-  oidx.assign(NS, -1);
+  chunk_hist.swap(nch);
+  oidx.swap(noidx);
   touch.assign(NS, 2);
   wg.resize(wc.size());
   build_csr();
@@ -418,10 +423,7 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
       const Real rs = ri + rj;
       const Real d2 = d.squaredNorm();
       if (d2 >= rs * rs || d2 == 0) {
-        if (touch[k]) {  // history is already zero when the slot was not touching at the last evaluation
-          touch[k] = 0;
-          if (h) std::fill_n(hist.begin() + static_cast<std::ptrdiff_t>(k * h), h, 0.0);
-        }
+        if (touch[k]) touch[k] = 0;  // no history any more (not stored: it is zero)
         continue;
       }
       const Real dist = std::sqrt(d2);
@@ -458,10 +460,7 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
       const std::size_t w = k - np;
       const WallContactGeom& g = wg[w];
       if (!g.touching) {
-        if (touch[k]) {
-          touch[k] = 0;
-          if (h) std::fill_n(hist.begin() + static_cast<std::ptrdiff_t>(k * h), h, 0.0);
-        }
+        if (touch[k]) touch[k] = 0;
         continue;
       }
       const std::size_t i = static_cast<std::size_t>(wc[w].sphere);
@@ -493,10 +492,17 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
       c.wall = true;
     }
     sc.slot[n] = static_cast<Index>(k);
-    if (h) std::copy_n(hist.begin() + static_cast<std::ptrdiff_t>(k * h), h, sc.hist.begin() + static_cast<std::ptrdiff_t>(n * h));
+    if (h) {  // gathered from this chunk's compact history before the kernel; written back over it after
+      Real* dst = sc.hist.data() + n * h;
+      if (const Real* src = history_of(k)) std::copy_n(src, h, dst);
+      else std::fill_n(dst, h, 0.0);
+    }
     ++n;
   }
-  if (n == 0) return;
+  if (n == 0) {
+    if (h) chunk_hist[chunk_id].clear();
+    return;
+  }
   for (std::size_t q = 0; q < n; ++q) {
     ContactOut& o = sc.out[q];
     o.force.setZero();
@@ -521,8 +527,8 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
     co[q] = ContactForce{sc.out[q].force, sc.out[q].torque_i, sc.out[q].torque_j};
     oidx[k] = static_cast<std::int32_t>(q);
     touch[k] = 1;
-    if (h) std::copy_n(sc.hist.begin() + static_cast<std::ptrdiff_t>(q * h), h, hist.begin() + static_cast<std::ptrdiff_t>(k * h));
   }
+  if (h) chunk_hist[chunk_id].assign(sc.hist.begin(), sc.hist.begin() + static_cast<std::ptrdiff_t>(n * h));
   energy = e;
 }
 
@@ -554,6 +560,7 @@ void Simulation::Impl::prepare_force_pass() {
   n_chunks = (nslots() + cs - 1) / cs;
   chunk_energy.resize(n_chunks);
   if (chunk_out.size() < n_chunks) chunk_out.resize(n_chunks);
+  if (chunk_hist.size() < n_chunks) chunk_hist.resize(n_chunks);
 }
 
 void Simulation::Impl::forces_in_region(const StepContext& ctx) {
@@ -1087,7 +1094,8 @@ std::vector<ContactRecord> Simulation::contacts() const {
     r.force = m.out_of(k).f;
     r.torque_i = m.out_of(k).ti;
     r.torque_j = m.out_of(k).tj;
-    r.history.assign(m.hist.begin() + static_cast<std::ptrdiff_t>(k * h), m.hist.begin() + static_cast<std::ptrdiff_t>((k + 1) * h));
+    if (const Real* src = m.history_of(k)) r.history.assign(src, src + h);
+    else r.history.assign(h, 0.0);
     out.push_back(std::move(r));
   }
   return out;

@@ -88,7 +88,6 @@ struct Simulation::Impl {
   std::vector<WallCandidate> wc;
   std::vector<std::size_t> wall_begin;  // size walls + 1, offsets into wc
   std::vector<WallContactGeom> wg;
-  std::vector<Real> hist;
   // Contact outputs of the last force evaluation, stored for TOUCHING contacts only (a neighbour slot is touching
   // in about one case in four: 72 B per slot would be the largest memory item): chunk c's touching contacts in slot
   // order, and per slot its index there (valid when touch == 1).
@@ -102,6 +101,16 @@ struct Simulation::Impl {
     return chunk_out[slot >> chunk_shift][static_cast<std::size_t>(oidx[slot])];
   }
   std::vector<std::uint8_t> touch;  // 1 touching; 0 not touching and history zero; 2 not evaluated since the rebuild
+  // Contact history (H values per contact), stored for the contacts that have one only: per chunk, compact and in
+  // slot order. A touching slot (touch == 1) has its history at chunk_hist[chunk][oidx * H], parallel to its output;
+  // after a rebuild (touch == 2) the history carried over is laid out the same way (oidx < 0: none, zero). A slot not
+  // touching has none. The per-slot array this replaces was streamed through every step although ~9 slots in 10 do
+  // not touch (drum_wheat: 18 % of the time in its copies), and was the largest memory item after the lists.
+  std::vector<std::vector<Real>> chunk_hist;
+  const Real* history_of(std::size_t slot) const {
+    if (H == 0 || touch[slot] == 0 || oidx[slot] < 0) return nullptr;
+    return chunk_hist[slot >> chunk_shift].data() + static_cast<std::size_t>(oidx[slot]) * static_cast<std::size_t>(H);
+  }
   // Contact chunks of this force pass (prepare_force_pass).
   std::size_t n_chunks = 0;
   // Per-thread partial results of a parallel region, combined in thread order after it.

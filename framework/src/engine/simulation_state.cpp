@@ -121,7 +121,13 @@ void Simulation::save_state(ByteWriter& w) const {
   w.put(m.pj);
   w.put(m.wc);
   w.put(m.wall_begin);
-  w.put(m.hist);
+  {  // the history per slot (zero where none is stored), as the checkpoint format has it
+    const std::size_t h = static_cast<std::size_t>(m.H);
+    std::vector<Real> hist(m.touch.size() * h, 0.0);
+    for (std::size_t k = 0; k < m.touch.size(); ++k)
+      if (const Real* src = m.history_of(k)) std::copy_n(src, h, hist.begin() + static_cast<std::ptrdiff_t>(k * h));
+    w.put(hist);
+  }
   w.put(m.touch);
   {  // outputs of the touching contacts, in slot order
     std::vector<Vec3> f, ti, tj;
@@ -226,7 +232,8 @@ void Simulation::load_state(ByteReader& r) {
   r.get(m.pj);
   r.get(m.wc);
   r.get(m.wall_begin);
-  r.get(m.hist);
+  std::vector<Real> hist;
+  r.get(hist);
   r.get(m.touch);
   std::vector<Vec3> out_f, out_ti, out_tj;
   r.get(out_f);
@@ -245,19 +252,31 @@ void Simulation::load_state(ByteReader& r) {
     require(m.wall_begin.front() == 0 && m.wall_begin.back() == m.wc.size(), "wall groups");
     for (std::size_t w = 0; w + 1 < m.wall_begin.size(); ++w) require(m.wall_begin[w] <= m.wall_begin[w + 1], "wall groups");
   }
-  require(m.hist.size() == nsl * static_cast<std::size_t>(m.H) && m.touch.size() == nsl, "contact slots");
+  require(hist.size() == nsl * static_cast<std::size_t>(m.H) && m.touch.size() == nsl, "contact slots");
   {
     const auto touching = static_cast<std::size_t>(std::count(m.touch.begin(), m.touch.end(), std::uint8_t{1}));
     require(out_f.size() == touching && out_ti.size() == touching && out_tj.size() == touching, "contact outputs");
-    m.chunk_out.assign((nsl >> m.chunk_shift) + 1, {});
+    // back into the compact layouts: outputs of the touching slots, history of every slot that may have one
+    // (touching, or carried over by a rebuild), each chunk's in slot order. A chunk holds either kind, never both
+    // (a force pass evaluates every slot; a rebuild marks them all): the same index then serves both arrays.
+    const std::size_t h = static_cast<std::size_t>(m.H), nch = (nsl >> m.chunk_shift) + 1;
+    m.chunk_out.assign(nch, {});
+    m.chunk_hist.assign(nch, {});
     m.oidx.assign(nsl, -1);
     std::size_t q = 0;
     for (std::size_t k = 0; k < nsl; ++k) {
-      if (m.touch[k] != 1) continue;
+      if (m.touch[k] == 0) continue;
+      require(m.touch[k] <= 2, "contact state");
+      auto& ch = m.chunk_hist[k >> m.chunk_shift];
       auto& co = m.chunk_out[k >> m.chunk_shift];
-      m.oidx[k] = static_cast<std::int32_t>(co.size());
-      co.push_back({out_f[q], out_ti[q], out_tj[q]});
-      ++q;
+      const std::size_t at = h ? ch.size() / h : (m.touch[k] == 1 ? co.size() : 0);
+      m.oidx[k] = static_cast<std::int32_t>(at);
+      if (h) ch.insert(ch.end(), hist.begin() + static_cast<std::ptrdiff_t>(k * h), hist.begin() + static_cast<std::ptrdiff_t>((k + 1) * h));
+      if (m.touch[k] == 1) {
+        require(co.size() == at, "contact state (a chunk mixes evaluated and rebuilt slots)");
+        co.push_back({out_f[q], out_ti[q], out_tj[q]});
+        ++q;
+      }
     }
   }
   require(m.wall_travel.size() == m.wall_ptrs.size(), "walls");
@@ -297,7 +316,9 @@ std::map<std::string, std::size_t> Simulation::memory_bytes() const {
   out["sphere_scratch"] = cap(m.x_build) + cap(m.ccount) + cap(m.csr_start);
   out["cells"] = cap(m.cell_start) + cap(m.cell_items) + cap(m.sphere_cell);
   out["pairs"] = cap(m.pi) + cap(m.pj) + cap(m.wc) + cap(m.wg) + cap(m.touch) + cap(m.oidx) + cap(m.csr_e);
-  out["history"] = cap(m.hist);
+  std::size_t hi = cap(m.chunk_hist);
+  for (const auto& c : m.chunk_hist) hi += cap(c);
+  out["history"] = hi;
   std::size_t co = cap(m.chunk_out);
   for (const auto& c : m.chunk_out) co += cap(c);
   out["contact_outputs"] = co;
