@@ -15,6 +15,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "granum/core/malloc_policy.hpp"
@@ -169,21 +170,16 @@ inline std::string arg_value(int argc, char** argv, const char* key, const std::
   return def;
 }
 
-// "1e-3,2e-3" -> {1e-3, 2e-3}
-inline std::vector<double> real_list(const std::string& s) {
-  std::vector<double> v;
+// "1,2,2" -> {1, 2, 2} (T = long), "1e-3,2e-3" -> {1e-3, 2e-3} (T = double)
+template <class T>
+std::vector<T> number_list(const std::string& s) {
+  std::vector<T> v;
   std::stringstream ss(s);
   std::string t;
-  while (std::getline(ss, t, ',')) v.push_back(std::stod(t));
-  return v;
-}
-
-// "1,2,2" -> {1, 2, 2}
-inline std::vector<long> long_list(const std::string& s) {
-  std::vector<long> v;
-  std::stringstream ss(s);
-  std::string t;
-  while (std::getline(ss, t, ',')) v.push_back(std::stol(t));
+  while (std::getline(ss, t, ',')) {
+    if constexpr (std::is_integral_v<T>) v.push_back(static_cast<T>(std::stol(t)));
+    else v.push_back(static_cast<T>(std::stod(t)));
+  }
   return v;
 }
 

@@ -33,8 +33,8 @@ int main(int argc, char** argv) {
              "drum_spheres [--sizes 10000,60000] [--threads 1,2] [--steps 20000] [--settle-steps 5000] [--warm 200] "
              "[--dt-settle 2e-5] [--chunk 2048]");
   pin_malloc_mmap_threshold();  // as the granum program does: the peak RSS stays flat over rebuilds
-  const auto sizes = long_list(arg_value(argc, argv, "--sizes", "10000,60000"));
-  const auto threads = long_list(arg_value(argc, argv, "--threads", "1,2"));
+  const auto sizes = number_list<long>(arg_value(argc, argv, "--sizes", "10000,60000"));
+  const auto threads = number_list<long>(arg_value(argc, argv, "--threads", "1,2"));
   const long steps = std::stol(arg_value(argc, argv, "--steps", "20000"));
   const long settle = std::stol(arg_value(argc, argv, "--settle-steps", "5000"));
   const long warm = std::stol(arg_value(argc, argv, "--warm", "200"));

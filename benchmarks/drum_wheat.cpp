@@ -105,8 +105,8 @@ int main(int argc, char** argv) {
   const Real soften = std::stod(arg_value(argc, argv, "--soften", "100"));
   const long relax = std::stol(arg_value(argc, argv, "--relax-steps", "2000"));
   // Verlet skins of the timed runs, m (0.46 mm = 0.4 smallest sphere diameter; settling keeps that one)
-  const std::vector<double> skins = real_list(arg_value(argc, argv, "--skin", "0.46e-3"));
-  const std::vector<long> threads = long_list(arg_value(argc, argv, "--threads", "1,2"));
+  const std::vector<double> skins = number_list<double>(arg_value(argc, argv, "--skin", "0.46e-3"));
+  const std::vector<long> threads = number_list<long>(arg_value(argc, argv, "--threads", "1,2"));
   const Quat along_y(Eigen::AngleAxis<Real>(0.5 * kPi, Vec3::UnitZ()));  // body x -> world y
   // Settling in stages of decreasing softness (soften, then its square root): each stage starts at rest from the
   // last one's positions. Going from 100x softer to the real stiffness at once would fire the bed apart (measured:
