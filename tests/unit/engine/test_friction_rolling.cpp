@@ -2,6 +2,7 @@
 // rotation.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <random>
 
 #include "engine_test_helpers.hpp"
 
@@ -190,5 +191,43 @@ TEST_CASE("free rotation of an asymmetric clump conserves energy and angular mom
     CHECK((sim.state().bodies.L[0] - L0).norm() <= 1e-12 * L0.norm());
     CHECK(worst < 1e-6);
     CHECK(turn > 0.1);
+  }
+}
+
+TEST_CASE("the integrators' grouped rotation equals the one-body rotation bit for bit", "[engine][integrator]") {
+  // Reference: rotate_body, the per-body midpoint rotation. The integrators take the rotation stage by stage over
+  // groups of bodies (for speed); each body must still get exactly rotate_body's operations, whatever its place in a
+  // group, with isotropic and asymmetric bodies mixed and a body count that is not a multiple of the group size.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<Real> u(-1, 1);
+  BodyArrays b;
+  const std::size_t n = 13;
+  for (std::size_t k = 0; k < n; ++k) {
+    b.x.emplace_back(u(rng), u(rng), u(rng));
+    b.v.emplace_back(u(rng), u(rng), u(rng));
+    b.q.push_back(Quat(u(rng), u(rng), u(rng), u(rng)).normalized());
+    const Vec3 I = k % 3 == 0 ? Vec3::Constant(2e-10) : Vec3(1e-10, 2e-10 + 1e-11 * k, 3e-10);
+    b.inertia.push_back(I);
+    b.mass.push_back(1e-4);
+    b.L.push_back(I.cwiseProduct(Vec3(u(rng), u(rng), u(rng)) * 50.0));
+    b.omega.push_back(Vec3::Zero());
+    b.force.push_back(1e-4 * Vec3(u(rng), u(rng), u(rng)));
+    b.torque.push_back(1e-8 * Vec3(u(rng), u(rng), u(rng)));
+  }
+  const Real dt = 1e-5;
+  for (bool use_euler : {true, false}) {
+    BodyArrays got = b;
+    if (use_euler) EulerIntegrator().post_force(got, dt, 0, n);
+    else VelocityVerletIntegrator().pre_force(got, dt, 0, n);
+    const Real kick = use_euler ? dt : 0.5 * dt;
+    for (std::size_t k = 0; k < n; ++k) {
+      Quat q = b.q[k];
+      const Vec3 L = b.L[k] + b.torque[k] * kick;
+      const Vec3 w = rotate_body(q, b.inertia[k], L, dt);
+      INFO((use_euler ? "euler" : "verlet") << ", body " << k);
+      CHECK(got.L[k] == L);
+      CHECK(got.q[k].coeffs() == q.coeffs());
+      CHECK(got.omega[k] == w);
+    }
   }
 }
