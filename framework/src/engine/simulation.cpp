@@ -492,11 +492,8 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
       c.wall = true;
     }
     sc.slot[n] = static_cast<Index>(k);
-    if (h) {  // gathered from this chunk's compact history before the kernel; written back over it after
-      Real* dst = sc.hist.data() + n * h;
-      if (const Real* src = history_of(k)) std::copy_n(src, h, dst);
-      else std::fill_n(dst, h, 0.0);
-    }
+    // gathered from this chunk's compact history before the kernel; written back over it after
+    if (h) history_into(k, sc.hist.data() + n * h);
     ++n;
   }
   if (n == 0) {
@@ -1094,8 +1091,8 @@ std::vector<ContactRecord> Simulation::contacts() const {
     r.force = m.out_of(k).f;
     r.torque_i = m.out_of(k).ti;
     r.torque_j = m.out_of(k).tj;
-    if (const Real* src = m.history_of(k)) r.history.assign(src, src + h);
-    else r.history.assign(h, 0.0);
+    r.history.resize(h);
+    m.history_into(k, r.history.data());
     out.push_back(std::move(r));
   }
   return out;

@@ -111,6 +111,11 @@ struct Simulation::Impl {
     if (H == 0 || touch[slot] == 0 || oidx[slot] < 0) return nullptr;
     return chunk_hist[slot >> chunk_shift].data() + static_cast<std::size_t>(oidx[slot]) * static_cast<std::size_t>(H);
   }
+  // The H history values of a slot into dst: its stored history, or zeros when it has none.
+  void history_into(std::size_t slot, Real* dst) const {
+    if (const Real* src = history_of(slot)) std::copy_n(src, H, dst);
+    else std::fill_n(dst, H, 0.0);
+  }
   // Contact chunks of this force pass (prepare_force_pass).
   std::size_t n_chunks = 0;
   // Per-thread partial results of a parallel region, combined in thread order after it.

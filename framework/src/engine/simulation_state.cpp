@@ -123,9 +123,8 @@ void Simulation::save_state(ByteWriter& w) const {
   w.put(m.wall_begin);
   {  // the history per slot (zero where none is stored), as the checkpoint format has it
     const std::size_t h = static_cast<std::size_t>(m.H);
-    std::vector<Real> hist(m.touch.size() * h, 0.0);
-    for (std::size_t k = 0; k < m.touch.size(); ++k)
-      if (const Real* src = m.history_of(k)) std::copy_n(src, h, hist.begin() + static_cast<std::ptrdiff_t>(k * h));
+    std::vector<Real> hist(m.touch.size() * h);
+    for (std::size_t k = 0; k < m.touch.size(); ++k) m.history_into(k, hist.data() + k * h);
     w.put(hist);
   }
   w.put(m.touch);
