@@ -352,36 +352,12 @@ void Simulation::Impl::rebuild_merge() {
   oidx.swap(noidx);
   touch.assign(NS, 2);
   wg.resize(wc.size());
-  build_csr();
   x_build = sp.x;
   std::fill(wall_travel.begin(), wall_travel.end(), 0.0);
   need_rebuild = false;
   force_pass_ready = false;  // new slots: the next force pass prepares its chunks
   disp_valid = false;  // displacements count from this build now
   ++n_rebuilds;
-}
-
-void Simulation::Impl::build_csr() {
-  // per-sphere CSR lists of (slot, role), in slot order
-  const std::size_t n = st.spheres.size(), NP = pi.size();
-  csr_start.assign(n + 1, 0);
-  for (std::size_t k = 0; k < NP; ++k) {
-    ++csr_start[static_cast<std::size_t>(pi[k]) + 1];
-    ++csr_start[static_cast<std::size_t>(pj[k]) + 1];
-  }
-  for (const auto& c : wc) ++csr_start[static_cast<std::size_t>(c.sphere) + 1];
-  for (std::size_t i = 0; i < n; ++i) csr_start[i + 1] += csr_start[i];
-  csr_e.resize(static_cast<std::size_t>(csr_start[n]));
-  {
-    std::vector<Index> fill(csr_start.begin(), csr_start.end() - 1);
-    // slots in increasing order: pairs then walls, so each sphere's list is in slot order
-    for (std::size_t k = 0; k < NP; ++k) {
-      csr_e[static_cast<std::size_t>(fill[static_cast<std::size_t>(pi[k])]++)] = static_cast<Index>(2 * k);
-      csr_e[static_cast<std::size_t>(fill[static_cast<std::size_t>(pj[k])]++)] = static_cast<Index>(2 * k + 1);
-    }
-    for (std::size_t k = 0; k < wc.size(); ++k)
-      csr_e[static_cast<std::size_t>(fill[static_cast<std::size_t>(wc[k].sphere)]++)] = static_cast<Index>(2 * (NP + k));
-  }
 }
 
 // ------------------------------------------------------------------------------------------------ forces
@@ -521,7 +497,8 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
   for (std::size_t q = 0; q < n; ++q) {
     const std::size_t k = static_cast<std::size_t>(sc.slot[q]);
     e += sc.out[q].energy;
-    co[q] = ContactForce{sc.out[q].force, sc.out[q].torque_i, sc.out[q].torque_j};
+    co[q] = ContactForce{sc.out[q].force, sc.out[q].torque_i, sc.out[q].torque_j, k < np ? pi[k] : wc[k - np].sphere,
+                         k < np ? pj[k] : Index{-1}};
     oidx[k] = static_cast<std::int32_t>(q);
     touch[k] = 1;
   }
@@ -621,41 +598,45 @@ void Simulation::Impl::forces_in_region(const StepContext& ctx) {
 }
 
 void Simulation::Impl::reduce_bodies(std::size_t b0, std::size_t b1, long long& pp, long long& pw) {
-  // fixed-order reduction, fused over bodies: each sphere sums its CSR list in order (F, torque), then its body sums
-  // its spheres in order (F + m g, T + (x_s - x_com) x F_s). The same sums in the same order as two separate passes.
+  // Fixed-order reduction. This thread owns bodies [b0, b1), i.e. spheres [s0, s1) (a body's spheres are
+  // consecutive). It reads every touching contact of the pass in slot order (the chunks' compact outputs) and adds
+  // those of its spheres to their bodies, so each body receives its contacts in slot order whatever the thread
+  // count: the sums are the same bit for bit. Reading the touching contacts only (about one neighbour slot in five
+  // to ten) replaced a walk over every sphere's neighbour slots that tested each for contact (24 % of drum_wheat).
   auto& sp = st.spheres;
   auto& b = st.bodies;
-  const std::size_t np = P();
-  const Vec3 g = s.gravity;
-  long long cpp = 0, cpw = 0;
+  const std::size_t nb = b.size(), ns = sp.size();
+  const Index s0 = b0 < nb ? b.first_sphere[b0] : static_cast<Index>(ns);
+  const Index s1 = b1 < nb ? b.first_sphere[b1] : static_cast<Index>(ns);
+  const auto owned = [&](Index i) {  // i in [s0, s1); false for a wall contact's j = -1
+    return static_cast<std::uint32_t>(i - s0) < static_cast<std::uint32_t>(s1 - s0);
+  };
   for (std::size_t kb = b0; kb < b1; ++kb) {
-    const std::size_t f = static_cast<std::size_t>(b.first_sphere[kb]), fe = f + static_cast<std::size_t>(b.n_spheres[kb]);
-    Vec3 FB = b.mass[kb] * g, TB = Vec3::Zero();
-    for (std::size_t i = f; i < fe; ++i) {
-      Vec3 F = Vec3::Zero(), T = Vec3::Zero();
-      int cnt = 0;
-      for (Index q = csr_start[i]; q < csr_start[i + 1]; ++q) {
-        const Index e = csr_e[static_cast<std::size_t>(q)];
-        const std::size_t k = static_cast<std::size_t>(e >> 1);
-        if (touch[k] != 1) continue;
-        ++cnt;
-        const ContactForce& o = out_of(k);
-        if ((e & 1) == 0) {
-          F += o.f;
-          T += o.ti;
-          if (k < np) ++cpp; else ++cpw;
-        } else {
-          F -= o.f;
-          T += o.tj;
-        }
-      }
-      ccount[i] = cnt;
-      FB += F;
-      TB += T + (sp.x[i] - b.x[kb]).cross(F);
-    }
-    b.force[kb] = FB;
-    b.torque[kb] = TB;
+    b.force[kb].setZero();
+    b.torque[kb].setZero();
   }
+  std::fill(ccount.begin() + s0, ccount.begin() + s1, 0);
+  // The force f on sphere i and its torque t about the sphere centre, moved to the body's centre of mass (a lone
+  // sphere is its body's centre: no lever arm).
+  const auto add = [&](Index i, const Vec3& f, const Vec3& t) {
+    const std::size_t ii = static_cast<std::size_t>(i), bi = static_cast<std::size_t>(sp.body[ii]);
+    b.force[bi] += f;
+    if (lone[ii]) b.torque[bi] += t;
+    else b.torque[bi] += t + (sp.x[ii] - b.x[bi]).cross(f);
+    ++ccount[ii];
+  };
+  long long cpp = 0, cpw = 0;
+  for (std::size_t c = 0; c < n_chunks; ++c)
+    for (const ContactForce& o : chunk_out[c]) {
+      if (owned(o.i)) {
+        add(o.i, o.f, o.ti);
+        if (o.j < 0) ++cpw;
+        else ++cpp;
+      }
+      if (owned(o.j)) add(o.j, -o.f, o.tj);
+    }
+  const Vec3 g = s.gravity;
+  for (std::size_t kb = b0; kb < b1; ++kb) b.force[kb] += b.mass[kb] * g;
   pp = cpp;
   pw = cpw;
 }

@@ -93,6 +93,7 @@ struct Simulation::Impl {
   // order, and per slot its index there (valid when touch == 1).
   struct ContactForce {
     Vec3 f, ti, tj;
+    Index i, j;  // the spheres (j = -1 for a wall contact): what the reduction adds the force to
   };
   std::vector<std::vector<ContactForce>> chunk_out;
   std::vector<std::int32_t> oidx;
@@ -133,7 +134,6 @@ struct Simulation::Impl {
   // Linked-cell grid of the rebuild in progress (rebuild_bin -> rebuild_pairs).
   int grid_dims[3] = {1, 1, 1};
   std::size_t pair_blocks = 0, pair_block_size = 0;
-  std::vector<Index> csr_start, csr_e;  // csr_e: slot * 2 + role (0: sphere is i, 1: sphere is j)
   std::vector<Real> wall_travel;
   bool need_rebuild = true;
   bool forces_valid = false;
@@ -207,7 +207,6 @@ struct Simulation::Impl {
   void rebuild_bin();                    // serial: grid, sphere cells
   void rebuild_pairs();                  // every thread of a region (or serially outside one): pair search
   void rebuild_merge();                  // serial: pair list, wall candidates, history carried over, CSR lists
-  void build_csr();                      // per-sphere (slot, role) lists from pi, pj, wc (rebuild, restore)
   void define_domain();                  // bounding box of the walls and the bed for the domain check
   void maybe_check(bool force) const;    // the health check when due (or forced), throws SimulationError
   void maybe_checkpoint(const Simulation& self) const;

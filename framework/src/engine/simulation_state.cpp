@@ -273,7 +273,8 @@ void Simulation::load_state(ByteReader& r) {
       if (h) ch.insert(ch.end(), hist.begin() + static_cast<std::ptrdiff_t>(k * h), hist.begin() + static_cast<std::ptrdiff_t>((k + 1) * h));
       if (m.touch[k] == 1) {
         require(co.size() == at, "contact state (a chunk mixes evaluated and rebuilt slots)");
-        co.push_back({out_f[q], out_ti[q], out_tj[q]});
+        co.push_back({out_f[q], out_ti[q], out_tj[q], k < m.P() ? m.pi[k] : m.wc[k - m.P()].sphere,
+                      k < m.P() ? m.pj[k] : Index{-1}});
         ++q;
       }
     }
@@ -285,8 +286,7 @@ void Simulation::load_state(ByteReader& r) {
   std::istringstream ri(rs);
   ri >> m.rng;
   if (!ri) throw CheckpointError("checkpoint random-number state is unreadable");
-  // derived data: the per-sphere contact lists, the wall geometry scratch, the walls' pose, the insertion hash
-  m.build_csr();
+  // derived data: the wall geometry scratch, the walls' pose, the insertion hash
   m.wg.assign(m.wc.size(), WallContactGeom{});
   for (auto& wall : m.s.walls) wall->set_time(m.time);
   m.ins_hash.clear();
@@ -312,9 +312,9 @@ std::map<std::string, std::size_t> Simulation::memory_bytes() const {
   out["bodies"] = cap(b.x) + cap(b.v) + cap(b.q) + cap(b.L) + cap(b.omega) + cap(b.force) + cap(b.torque) +
                   cap(b.mass) + cap(b.inertia) + cap(b.shape) + cap(b.first_sphere) + cap(b.n_spheres);
   out["spheres"] = cap(sp.x) + cap(sp.offset) + cap(sp.radius) + cap(sp.body) + cap(sp.material) + cap(m.lone);
-  out["sphere_scratch"] = cap(m.x_build) + cap(m.ccount) + cap(m.csr_start);
+  out["sphere_scratch"] = cap(m.x_build) + cap(m.ccount);
   out["cells"] = cap(m.cell_start) + cap(m.cell_items) + cap(m.sphere_cell);
-  out["pairs"] = cap(m.pi) + cap(m.pj) + cap(m.wc) + cap(m.wg) + cap(m.touch) + cap(m.oidx) + cap(m.csr_e);
+  out["pairs"] = cap(m.pi) + cap(m.pj) + cap(m.wc) + cap(m.wg) + cap(m.touch) + cap(m.oidx);
   std::size_t hi = cap(m.chunk_hist);
   for (const auto& c : m.chunk_hist) hi += cap(c);
   out["history"] = hi;
