@@ -389,20 +389,30 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
   const std::size_t np = P();
   const std::size_t h = static_cast<std::size_t>(H);
   if (end > np) evaluate_walls(std::max(begin, np) - np, end - np, sc);
+  // The chunk's sphere pairs that touch, in slot order, found without a branch per slot: about one neighbour slot
+  // in five touches, a branch on it mispredicts often, and most slots need nothing more than this test. A slot that
+  // does not touch has no history any more (not stored: it is zero).
+  const std::size_t pend = std::min(end, np);
   std::size_t n = 0;
-  for (std::size_t k = begin; k < end; ++k) {
-    ContactIn& c = sc.in[n];
-    if (k < np) {
+  for (std::size_t k = begin; k < pend; ++k) {
+    const std::size_t i = static_cast<std::size_t>(pi[k]), j = static_cast<std::size_t>(pj[k]);
+    const Real rs = sp.radius[i] + sp.radius[j];
+    const Real d2 = (sp.x[i] - sp.x[j]).squaredNorm();
+    const bool touching = (d2 < rs * rs) & (d2 != 0);
+    touch[k] = static_cast<std::uint8_t>(touch[k] * touching);
+    sc.slot[n] = static_cast<Index>(k);
+    n += touching;
+  }
+  const std::size_t n_pairs = n;
+  for (std::size_t q = 0; q < n_pairs; ++q) {
+    ContactIn& c = sc.in[q];
+    const std::size_t k = static_cast<std::size_t>(sc.slot[q]);
+    {
       const std::size_t i = static_cast<std::size_t>(pi[k]), j = static_cast<std::size_t>(pj[k]);
       const Vec3 d = sp.x[i] - sp.x[j];
       const Real ri = sp.radius[i], rj = sp.radius[j];
       const Real rs = ri + rj;
-      const Real d2 = d.squaredNorm();
-      if (d2 >= rs * rs || d2 == 0) {
-        if (touch[k]) touch[k] = 0;  // no history any more (not stored: it is zero)
-        continue;
-      }
-      const Real dist = std::sqrt(d2);
+      const Real dist = std::sqrt(d.squaredNorm());
       c.n = d * (1.0 / dist);
       c.overlap = rs - dist;
       const std::size_t bi = static_cast<std::size_t>(sp.body[i]), bj = static_cast<std::size_t>(sp.body[j]);
@@ -432,13 +442,19 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
       c.m_eff = b.mass[bi] * b.mass[bj] / (b.mass[bi] + b.mass[bj]);
       c.pair = sp.material[i] * nm + sp.material[j];
       c.wall = false;
-    } else {
-      const std::size_t w = k - np;
-      const WallContactGeom& g = wg[w];
-      if (!g.touching) {
-        if (touch[k]) touch[k] = 0;
-        continue;
-      }
+    }
+    // gathered from this chunk's compact history before the kernel; written back over it after
+    if (h) history_into(k, sc.hist.data() + q * h);
+  }
+  for (std::size_t k = std::max(begin, np); k < end; ++k) {
+    const std::size_t w = k - np;
+    const WallContactGeom& g = wg[w];
+    if (!g.touching) {
+      if (touch[k]) touch[k] = 0;
+      continue;
+    }
+    ContactIn& c = sc.in[n];
+    {
       const std::size_t i = static_cast<std::size_t>(wc[w].sphere);
       const std::size_t bi = static_cast<std::size_t>(sp.body[i]);
       const Real ri = sp.radius[i];
@@ -468,7 +484,6 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
       c.wall = true;
     }
     sc.slot[n] = static_cast<Index>(k);
-    // gathered from this chunk's compact history before the kernel; written back over it after
     if (h) history_into(k, sc.hist.data() + n * h);
     ++n;
   }
