@@ -84,6 +84,7 @@ struct DrumSpec {
   Real shear_modulus = 1.13e7;  // grains and walls (drum_wheat settles with a softened copy)
   int threads = 1;
   int contact_chunk = 2048;
+  int reorder_every = 20;  // neighbour rebuilds between renumberings in space order, as the scenarios' default
 };
 
 inline SimulationSetup drum_setup(const DrumSpec& d, std::vector<ShapeLibraryEntry> shapes) {
@@ -113,6 +114,7 @@ inline SimulationSetup drum_setup(const DrumSpec& d, std::vector<ShapeLibraryEnt
   s.threads = d.threads;
   s.skin = d.skin;
   s.contact_chunk = d.contact_chunk;
+  s.reorder_every = d.reorder_every;
   return s;
 }
 

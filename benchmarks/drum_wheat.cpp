@@ -11,6 +11,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <random>
+#include <string>
 
 #include <fmt/format.h>
 
@@ -95,9 +97,9 @@ void quenched_steps(Simulation& sim, long n) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  check_args(argc, argv, {"--seeds", "--threads", "--steps", "--settle-steps", "--soften", "--relax-steps", "--skin"},
+  check_args(argc, argv, {"--seeds", "--threads", "--steps", "--settle-steps", "--soften", "--relax-steps", "--skin", "--order", "--reorder-every"},
              "drum_wheat [--seeds 9000] [--threads 1,2] [--steps 1000] [--settle-steps 6000] [--soften 100] "
-             "[--relax-steps 2000] [--skin 0.46e-3[,...]]");
+             "[--relax-steps 2000] [--skin 0.46e-3[,...]] [--order lattice|shuffled] [--reorder-every 20]");
   pin_malloc_mmap_threshold();  // as the granum program does: the peak RSS stays flat over rebuilds
   const long seeds = std::stol(arg_value(argc, argv, "--seeds", "9000"));
   const long steps = std::stol(arg_value(argc, argv, "--steps", "1000"));
@@ -107,6 +109,12 @@ int main(int argc, char** argv) {
   // Verlet skins of the timed runs, m (0.46 mm = 0.4 smallest sphere diameter; settling keeps that one)
   const std::vector<double> skins = number_list<double>(arg_value(argc, argv, "--skin", "0.46e-3"));
   const std::vector<long> threads = number_list<long>(arg_value(argc, argv, "--threads", "1,2"));
+  const std::string order = arg_value(argc, argv, "--order", "lattice");
+  const int reorder_every = std::stoi(arg_value(argc, argv, "--reorder-every", "20"));
+  if (order != "lattice" && order != "shuffled") {
+    std::fprintf(stderr, "drum_wheat: --order is lattice or shuffled, not %s\n", order.c_str());
+    return 2;
+  }
   const Quat along_y(Eigen::AngleAxis<Real>(0.5 * kPi, Vec3::UnitZ()));  // body x -> world y
   // Settling in stages of decreasing softness (soften, then its square root): each stage starts at rest from the
   // last one's positions. Going from 100x softer to the real stiffness at once would fire the bed apart (measured:
@@ -117,11 +125,17 @@ int main(int argc, char** argv) {
     const Real factor = stage == 0 ? soften : std::sqrt(soften);
     const long n_steps = stage == 0 ? settle : settle / 2;
     DrumSpec ds;
+    ds.reorder_every = reorder_every;
     ds.shear_modulus /= factor;
     ds.threads = nthreads;
     Simulation sim(wheat_setup(ds, kSettleSkin));
-    if (stage == 0)
-      for (const Vec3& p : wheat_lattice(ds, static_cast<std::size_t>(seeds))) sim.add_body(0, p, along_y, Vec3::Zero());
+    if (stage == 0) {
+      std::vector<Vec3> at = wheat_lattice(ds, static_cast<std::size_t>(seeds));
+      // "shuffled": the seeds in random order, as an inserter that drops them at random places makes it; the
+      // lattice order keeps neighbours close in memory
+      if (order == "shuffled") std::shuffle(at.begin(), at.end(), std::mt19937_64(12345));
+      for (const Vec3& p : at) sim.add_body(0, p, along_y, Vec3::Zero());
+    }
     else
       add_at_rest(sim, snap);
     const auto t0 = std::chrono::steady_clock::now();
@@ -140,6 +154,7 @@ int main(int argc, char** argv) {
       reset_peak_rss();
       DrumSpec d;
       d.threads = static_cast<int>(th);
+      d.reorder_every = reorder_every;
       Simulation sim(wheat_setup(d, skin));
       add_at_rest(sim, snap);
       quenched_steps(sim, relax);

@@ -61,6 +61,7 @@ SimulationSetup make_setup(const Scenario& sc, BuiltScenario& built) {
   setup.threads = static_cast<int>(sc.simulation.integer("threads"));
   setup.skin = sc.simulation.real("skin");
   setup.cell_size = sc.simulation.real("cell_size");
+  setup.reorder_every = static_cast<int>(sc.simulation.integer("reorder_every"));
   setup.progress_interval_s = sc.simulation.real("progress_interval");
   setup.checks.every = sc.checks.integer("every");
   setup.checks.max_overlap_fraction = sc.checks.real("max_overlap_fraction");

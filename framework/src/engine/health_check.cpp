@@ -45,13 +45,14 @@ void Simulation::Impl::maybe_check(bool force) const {
   const std::string when = fmt::format("step {} (t = {:.6g} s)", step, time);
   const std::string dt_note =
       fmt::format("the time step is {:.1f} % of the Rayleigh time {:.3g} s", 100.0 * dt / t_rayleigh, t_rayleigh);
+  // Bodies are named by id (the order they were added in): a renumbering (reorder_every) does not change it.
   // 1. non-finite state
   for (std::size_t k = 0; k < b.size(); ++k) {
     if (b.x[k].allFinite() && b.v[k].allFinite() && b.L[k].allFinite() && b.q[k].coeffs().allFinite()) continue;
     throw SimulationError(fmt::format(
         "{}: body {} has a non-finite state (last position {}). Likely cause: an unstable time step ({}; use 0.1-0.3 "
         "of it), or bodies inserted overlapping",
-        when, k, vec(b.x[k]), dt_note));
+        when, b.id[k], vec(b.x[k]), dt_note));
   }
   // 2. a body outside the domain
   for (std::size_t k = 0; k < b.size(); ++k) {
@@ -61,7 +62,7 @@ void Simulation::Impl::maybe_check(bool force) const {
         "{}: body {} at {} left the domain [{} .. {}] (the walls' bounding box and the initial bed, with margin). "
         "Likely cause: it passed through a wall: a step too large for the wall contact ({}), a gap in a wall mesh, "
         "or a wall moving faster than the contact can push",
-        when, k, vec(x), vec(domain_lo), vec(domain_hi), dt_note));
+        when, b.id[k], vec(x), vec(domain_lo), vec(domain_hi), dt_note));
   }
   // 3. an overlap beyond a fraction of the radius
   Real worst = 0;
@@ -90,7 +91,7 @@ void Simulation::Impl::maybe_check(bool force) const {
           "{}: spheres {} (body {}) and {} (body {}) at {} overlap by {:.0f} % of the smaller radius (limit {:.0f} %). "
           "Likely cause: contacts too soft for the load or the impact speed (raise the shear modulus), or too large "
           "a time step ({})",
-          when, i, sp.body[i], j, sp.body[j], vec(sp.x[i]), 100 * worst, 100 * s.checks.max_overlap_fraction,
+          when, i, b.id[static_cast<std::size_t>(sp.body[i])], j, b.id[static_cast<std::size_t>(sp.body[j])], vec(sp.x[i]), 100 * worst, 100 * s.checks.max_overlap_fraction,
           dt_note));
     }
     const std::size_t w = worst_slot - np;
@@ -103,7 +104,7 @@ void Simulation::Impl::maybe_check(bool force) const {
         "{}: sphere {} (body {}) at {} penetrates wall '{}'{} by {:.0f} % of its radius (limit {:.0f} %). Likely "
         "cause: wall penetration: the wall material is too soft for the load, the wall moves too fast, or the time "
         "step is too large ({})",
-        when, i, sp.body[i], vec(sp.x[i]), s.wall_names[wi], part < parts.size() ? " (" + parts[part].name + ")" : "",
+        when, i, b.id[static_cast<std::size_t>(sp.body[i])], vec(sp.x[i]), s.wall_names[wi], part < parts.size() ? " (" + parts[part].name + ")" : "",
         100 * worst, 100 * s.checks.max_overlap_fraction, dt_note));
   }
   // 4. a kinetic-energy jump beyond what falling through the whole domain could supply

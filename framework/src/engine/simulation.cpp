@@ -223,6 +223,8 @@ void Simulation::Impl::rebuild_bin() {
     sphere_cell[i] = cid;
     ++cell_start[static_cast<std::size_t>(cid) + 1];
   }
+  renumbered = false;
+  if (s.reorder_every > 0 && n >= s.reorder_min_spheres && n_rebuilds % s.reorder_every == 0) reorder_bodies();
   for (std::size_t k = 0; k < nc; ++k) cell_start[k + 1] += cell_start[k];
   cell_items.resize(n);
   {
@@ -235,12 +237,87 @@ void Simulation::Impl::rebuild_bin() {
   cell_sphere.resize(n);
   for (std::size_t q = 0; q < n; ++q) {
     const std::size_t j = static_cast<std::size_t>(cell_items[q]);
-    cell_sphere[q] = CellSphere{sp.x[j].x(), sp.x[j].y(), sp.x[j].z(), sp.radius[j], sp.body[j], static_cast<Index>(j)};
+    cell_sphere[q] = CellSphere{sp.x[j].x(), sp.x[j].y(), sp.x[j].z(), sp.radius[j],
+                                st.bodies.id[static_cast<std::size_t>(sp.body[j])], static_cast<Index>(j)};
   }
   // pairs, found from the lower sphere index, in blocks of consecutive i (deterministic concatenation)
   pair_blocks = std::max<std::size_t>(1, std::min<std::size_t>(n / 256 + 1, 64 * static_cast<std::size_t>(threads)));
   block_pairs.resize(pair_blocks);
   pair_block_size = (n + pair_blocks - 1) / pair_blocks;
+}
+
+namespace {
+
+// v[k] = old v[from[k]]
+template <class T>
+void permute(std::vector<T>& v, const std::vector<Index>& from) {
+  std::vector<T> out(from.size());
+  for (std::size_t k = 0; k < from.size(); ++k) out[k] = v[static_cast<std::size_t>(from[k])];
+  v.swap(out);
+}
+
+}  // namespace
+
+void Simulation::Impl::reorder_bodies() {
+  // Bodies in the order of the cell of their middle sphere (ties: the present order, so the result depends on the
+  // positions only). Spheres follow their bodies. Done while the cells are being built, from sphere_cell.
+  BodyArrays& b = st.bodies;
+  SphereArrays& sp = st.spheres;
+  const std::size_t nb = b.size(), ns = sp.size();
+  std::vector<Index> key(nb), order(nb);
+  for (std::size_t k = 0; k < nb; ++k) {
+    key[k] = sphere_cell[static_cast<std::size_t>(b.first_sphere[k] + b.n_spheres[k] / 2)];
+    order[k] = static_cast<Index>(k);
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [&](Index p, Index q) { return key[static_cast<std::size_t>(p)] < key[static_cast<std::size_t>(q)]; });
+  bool same = true;
+  for (std::size_t k = 0; k < nb && same; ++k) same = order[k] == static_cast<Index>(k);
+  if (same) return;
+  // sphere s_new <- s_old (from), and the inverse (to) for the slots
+  std::vector<Index> from, to(ns);
+  from.reserve(ns);
+  for (Index kb : order) {
+    const Index f = b.first_sphere[static_cast<std::size_t>(kb)];
+    for (Index s = f; s < f + b.n_spheres[static_cast<std::size_t>(kb)]; ++s) {
+      to[static_cast<std::size_t>(s)] = static_cast<Index>(from.size());
+      from.push_back(s);
+    }
+  }
+  permute(b.x, order);
+  permute(b.v, order);
+  permute(b.q, order);
+  permute(b.L, order);
+  permute(b.omega, order);
+  permute(b.force, order);
+  permute(b.torque, order);
+  permute(b.mass, order);
+  permute(b.inertia, order);
+  permute(b.shape, order);
+  permute(b.n_spheres, order);
+  permute(b.id, order);
+  Index next = 0;
+  for (std::size_t k = 0; k < nb; ++k) {
+    b.first_sphere[k] = next;
+    next += b.n_spheres[k];
+  }
+  permute(sp.x, from);
+  permute(sp.offset, from);
+  permute(sp.radius, from);
+  permute(sp.material, from);
+  permute(lone, from);
+  permute(ccount, from);
+  permute(x_build, from);
+  permute(sphere_cell, from);
+  for (std::size_t k = 0; k < nb; ++k)
+    for (Index s = b.first_sphere[k]; s < b.first_sphere[k] + b.n_spheres[k]; ++s) sp.body[static_cast<std::size_t>(s)] = static_cast<Index>(k);
+  // The present slots keep their history and orientation (i is the sphere of the lower body id), now under the new
+  // sphere numbers; rebuild_merge sorts the ones it carries over.
+  for (auto& i : pi) i = to[static_cast<std::size_t>(i)];
+  for (auto& j : pj) j = to[static_cast<std::size_t>(j)];
+  for (auto& c : wc) c.sphere = to[static_cast<std::size_t>(c.sphere)];
+  renumbered = true;
+  ++n_reorders;
 }
 
 void Simulation::Impl::rebuild_pairs() {
@@ -258,7 +335,7 @@ void Simulation::Impl::rebuild_pairs() {
       const int cz = cid % dims[2], cy = (cid / dims[2]) % dims[1], cx = cid / (dims[2] * dims[1]);
       const Vec3 xi = sp.x[i];
       const Real ri = sp.radius[i];
-      const Index bi = sp.body[i];
+      const Index id_i = st.bodies.id[static_cast<std::size_t>(sp.body[i])];
       js.clear();
       // the three cells along z of each (x, y) column are consecutive in cell order: one range of candidates
       const int z0 = std::max(cz - 1, 0), z1 = std::min(cz + 1, dims[2] - 1);
@@ -268,7 +345,9 @@ void Simulation::Impl::rebuild_pairs() {
           const Index q1 = cell_start[col + static_cast<std::size_t>(z1) + 1];
           for (Index q = cell_start[col + static_cast<std::size_t>(z0)]; q < q1; ++q) {
             const CellSphere& c = cell_sphere[static_cast<std::size_t>(q)];
-            if (c.index <= static_cast<Index>(i) || c.body == bi) continue;
+            // each pair once, from the sphere of the body with the lower id (not the lower index: a renumbering
+            // must not turn a contact around, its history is oriented), and none within a body
+            if (c.body_id <= id_i) continue;
             const Real cut = ri + c.r + skin;
             const Real dx = c.x - xi.x(), dy = c.y - xi.y(), dz = c.z - xi.z();
             if (dx * dx + dy * dy + dz * dz < cut * cut) js.push_back(c.index);
@@ -328,18 +407,31 @@ void Simulation::Impl::rebuild_merge() {
       noidx[new_slot] = static_cast<std::int32_t>(dst.size() / h);
       dst.insert(dst.end(), src, src + h);
     };
-    std::size_t a = 0;
-    for (std::size_t k = 0; k < NP; ++k) {
-      while (a < pi.size() && key_less(pi[a], pj[a], npi[k], npj[k])) ++a;
-      if (a < pi.size() && pi[a] == npi[k] && pj[a] == npj[k]) carry(a, k);
+    // the old slots that have a history, in key order (after a renumbering their keys are new: sorted here)
+    std::vector<std::size_t> old;
+    for (std::size_t a = 0; a < pi.size(); ++a)
+      if (history_of(a)) old.push_back(a);
+    if (renumbered)
+      std::sort(old.begin(), old.end(), [&](std::size_t a, std::size_t c) { return key_less(pi[a], pj[a], pi[c], pj[c]); });
+    std::size_t o = 0;
+    for (std::size_t k = 0; k < NP && o < old.size(); ++k) {
+      while (o < old.size() && key_less(pi[old[o]], pj[old[o]], npi[k], npj[k])) ++o;
+      if (o < old.size() && pi[old[o]] == npi[k] && pj[old[o]] == npj[k]) carry(old[o], k);
     }
     if (!wall_begin.empty()) {
       for (std::size_t w = 0; w < wall_ptrs.size(); ++w) {
-        std::size_t o = wall_begin[w];
-        const std::size_t oe = wall_begin[w + 1];
-        for (std::size_t k = nwb[w]; k < nwb[w + 1]; ++k) {
-          while (o < oe && key_less(wc[o].sphere, wc[o].feature, nwc[k].sphere, nwc[k].feature)) ++o;
-          if (o < oe && wc[o].sphere == nwc[k].sphere && wc[o].feature == nwc[k].feature) carry(P() + o, NP + k);
+        const auto wkey_less = [&](std::size_t a, std::size_t c) {
+          return key_less(wc[a].sphere, wc[a].feature, wc[c].sphere, wc[c].feature);
+        };
+        old.clear();
+        for (std::size_t a = wall_begin[w]; a < wall_begin[w + 1]; ++a)
+          if (history_of(P() + a)) old.push_back(a);
+        if (renumbered) std::sort(old.begin(), old.end(), wkey_less);
+        o = 0;
+        for (std::size_t k = nwb[w]; k < nwb[w + 1] && o < old.size(); ++k) {
+          const WallCandidate& c = nwc[k];
+          while (o < old.size() && key_less(wc[old[o]].sphere, wc[old[o]].feature, c.sphere, c.feature)) ++o;
+          if (o < old.size() && wc[old[o]].sphere == c.sphere && wc[old[o]].feature == c.feature) carry(P() + old[o], NP + k);
         }
       }
     }
@@ -774,6 +866,7 @@ Simulation::Simulation(SimulationSetup setup) : p_(std::make_unique<Impl>()) {
   for (const auto& e : s.shapes)
     for (Real r : e.shape.radii) rmin = std::min(rmin, r);
   if (!std::isfinite(rmin)) rmin = 1e-3;
+  if (s.reorder_every < 0) throw ConfigError(SourceLocation{}, "reorder_every", "must be >= 0 (0 = never)");
   m.skin = s.skin > 0 ? s.skin : 0.4 * rmin;
   m.cell = s.cell_size > 0 ? s.cell_size : 2.0 * std::max(m.r_max, rmin) + m.skin;
   m.ins_cell = 2.0 * std::max(m.r_max, rmin);
@@ -853,6 +946,7 @@ Index Simulation::add_body(Index shape, const Vec3& x, const Quat& q, const Vec3
   b.shape.push_back(shape);
   b.first_sphere.push_back(static_cast<Index>(sp.size()));
   b.n_spheres.push_back(static_cast<Index>(e.shape.radii.size()));
+  b.id.push_back(id);
   const Mat3 R = qn.toRotationMatrix();
   for (std::size_t k = 0; k < e.shape.radii.size(); ++k) {
     sp.x.push_back(x + R * e.shape.offsets[k]);

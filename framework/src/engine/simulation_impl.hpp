@@ -143,7 +143,7 @@ struct Simulation::Impl {
   std::vector<Index> cell_start, cell_items, sphere_cell;
   struct CellSphere {  // a sphere's data for the pair search, in cell order (cell_items)
     Real x, y, z, r;
-    Index body, index;
+    Index body_id, index;  // its body's id (BodyArrays::id), its index
   };
   std::vector<CellSphere> cell_sphere;
   std::vector<std::vector<std::pair<Index, Index>>> block_pairs;
@@ -206,7 +206,12 @@ struct Simulation::Impl {
   void rebuild();                        // rebuild_bin + rebuild_pairs (own region) + rebuild_merge
   void rebuild_bin();                    // serial: grid, sphere cells
   void rebuild_pairs();                  // every thread of a region (or serially outside one): pair search
-  void rebuild_merge();                  // serial: pair list, wall candidates, history carried over, CSR lists
+  void rebuild_merge();                  // serial: pair list, wall candidates, history carried over
+  // serial, in rebuild_bin when due (SimulationSetup::reorder_every): bodies and spheres renumbered in cell order,
+  // the slots' sphere indices with them; sets renumbered (the old slots are then no longer in key order)
+  void reorder_bodies();
+  bool renumbered = false;
+  long long n_reorders = 0;
   void define_domain();                  // bounding box of the walls and the bed for the domain check
   void maybe_check(bool force) const;    // the health check when due (or forced), throws SimulationError
   void maybe_checkpoint(const Simulation& self) const;

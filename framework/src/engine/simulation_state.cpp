@@ -106,6 +106,8 @@ void Simulation::save_state(ByteWriter& w) const {
   w.put(b.shape);
   w.put(b.first_sphere);
   w.put(b.n_spheres);
+  w.put(b.id);
+  w.put(m.n_reorders);
   const auto& sp = m.st.spheres;
   w.section("spheres");
   w.put(sp.x);
@@ -195,11 +197,20 @@ void Simulation::load_state(ByteReader& r) {
   r.get(b.shape);
   r.get(b.first_sphere);
   r.get(b.n_spheres);
+  r.get(b.id);
+  r.get(m.n_reorders);
   const std::size_t nb = b.x.size();
   for (const auto* v : {&b.v, &b.L, &b.omega, &b.force, &b.torque, &b.inertia}) require(v->size() == nb, "body arrays");
   require(b.q.size() == nb && b.mass.size() == nb && b.shape.size() == nb && b.first_sphere.size() == nb &&
-              b.n_spheres.size() == nb,
+              b.n_spheres.size() == nb && b.id.size() == nb,
           "body arrays");
+  {  // the ids are a permutation of 0 .. nb - 1
+    std::vector<std::uint8_t> seen(nb, 0);
+    for (Index id : b.id) {
+      require(id >= 0 && static_cast<std::size_t>(id) < nb && !seen[static_cast<std::size_t>(id)], "body ids");
+      seen[static_cast<std::size_t>(id)] = 1;
+    }
+  }
   auto& sp = m.st.spheres;
   r.section("spheres");
   r.get(sp.x);
@@ -333,6 +344,7 @@ std::uint64_t Simulation::state_digest() const {
   std::uint64_t h = 14695981039346656037ull;
   h = fnv1a(h, &m.step, sizeof m.step);
   h = fnv1a(h, &m.time, sizeof m.time);
+  h = fnv1a(h, b.id);
   h = fnv1a(h, b.x);
   h = fnv1a(h, b.q);
   h = fnv1a(h, b.v);

@@ -16,13 +16,18 @@ const ParamSchema& simulation_schema() {
           .def(1),
       ParamSpec::integer("threads", "OpenMP threads (0 = all cores); results do not depend on it")
           .non_negative()
-          .def(0),
+          .def(20),
       ParamSpec::real("skin", "m", "Verlet skin: neighbour lists are rebuilt when a sphere moved skin/2")
           .non_negative()
           .def(0.0005),
       ParamSpec::real("cell_size", "m", "Linked-cell size (0 = largest sphere diameter + skin)")
           .non_negative()
           .def(0.0),
+      ParamSpec::integer("reorder_every", "Neighbour rebuilds between renumberings of the bodies in space order (0 = "
+                                          "never; not below 4096 spheres): faster for a randomly inserted bed; "
+                                          "results stay deterministic")
+          .non_negative()
+          .def(20),
       ParamSpec::real("progress_interval", "s", "Wall-clock seconds between progress lines").positive().def(10.0),
       ParamSpec::string("profile", "Named profile (informational; set by example scenarios)").def("full"),
   };

@@ -62,15 +62,18 @@ class VtkObserver final : public Observer {
     const auto& b = v.state->bodies;
     vel_.resize(sp.size());
     omega_.resize(sp.size());
+    bid_.resize(sp.size());
     for (std::size_t s = 0; s < sp.size(); ++s) {
       const auto k = static_cast<std::size_t>(sp.body[s]);
+      // the body's id, not its index: the engine may renumber the arrays between frames (reorder_every)
+      bid_[s] = k < b.id.size() ? b.id[k] : sp.body[s];
       omega_[s] = b.omega[k];
       vel_[s] = b.v[k] + b.omega[k].cross(sp.x[s] - b.x[k]);
     }
     ParticleFrameView f;
     f.centres = sp.x;
     f.radii = sp.radius;
-    f.body_id = sp.body;
+    f.body_id = bid_;
     f.velocity = vel_;
     f.angular_velocity = omega_;
     if (v.contact_count && v.contact_count->size() == sp.size()) {
@@ -110,7 +113,7 @@ class VtkObserver final : public Observer {
   int frames_ = 0;
   long long last_step_ = -1;
   std::vector<Vec3> vel_, omega_;
-  std::vector<Index> cc_;
+  std::vector<Index> cc_, bid_;
 };
 
 std::unique_ptr<Observer> make(const ParamTable& p, const BuildContext& ctx) {

@@ -3,6 +3,7 @@
 // error. The end-to-end test with a real kill -9 is tests/integration/checkpoint_restart.sh.
 #include <boost/crc.hpp>
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <unistd.h>
 
 #include <cstring>
@@ -47,7 +48,7 @@ struct Crash {};
 
 // Spheres and 3-sphere clumps in a turning drum: pair, wall and rolling history, rotation, rebuilds.
 std::unique_ptr<Simulation> make_sim(int threads, Real duration, std::function<void(const Simulation&)> ck = {},
-                                     Real ck_interval = 0, int n_shapes = 2) {
+                                     Real ck_interval = 0, int n_shapes = 2, int reorder_every = 0) {
   SimulationSetup s;
   const Index mp = s.materials.add(material("p", 1e6, 0.3, 1000));
   const Index mw = s.materials.add(material("steel", 7e10, 0.3, 7800));
@@ -65,6 +66,8 @@ std::unique_ptr<Simulation> make_sim(int threads, Real duration, std::function<v
   s.checkpoint_interval = ck_interval;
   s.checkpoint = std::move(ck);
   s.checks.every = 50;
+  s.reorder_every = reorder_every;
+  s.reorder_min_spheres = 0;  // renumber this small system too
   DrumConfig d;
   d.inner_diameter = 0.05;
   d.inner_length = 0.014;
@@ -113,15 +116,20 @@ void spit(const fs::path& p, const std::string& bytes) {
 }  // namespace
 
 TEST_CASE("checkpoint: a restored simulation continues bit for bit, with 1 or 2 threads", "[engine][checkpoint]") {
-  auto a = make_sim(1, 0);
+  // also with the bodies renumbered in space order every 2 rebuilds (the ids and the renumbering count travel)
+  const int reorder = GENERATE(0, 2);
+  INFO("reorder_every " << reorder);
+  auto a = make_sim(1, 0, {}, 0, 2, reorder);
   REQUIRE(a->state().bodies.size() > 40);
   a->steps(700);
   const std::string blob = save(*a);
   a->steps(900);
   REQUIRE(a->n_contacts() > 20);
   REQUIRE(a->n_wall_contacts() > 5);
+  const auto& ids = a->state().bodies.id;
+  CHECK(std::is_sorted(ids.begin(), ids.end()) == (reorder == 0));  // renumbered when asked
   for (int threads : {1, 2}) {
-    auto b = make_sim(threads, 0);
+    auto b = make_sim(threads, 0, {}, 0, 2, reorder);
     ByteReader r(blob);
     b->load_state(r);
     CHECK(b->step_count() == 700);

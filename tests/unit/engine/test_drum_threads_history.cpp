@@ -1,6 +1,7 @@
 // Verification (6) drum co-rotation, (7) bitwise identical results with 1 and 2 threads, (8) contact history
 // across neighbour rebuilds and its reset when a contact opens; plus wall geometry and the composite model.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -20,6 +21,7 @@ struct DrumCase {
   int threads = 1;
   Real skin = 0;
   int chunk = 2048;
+  int reorder_every = 0;
   Real D = 0.04, L = 0.012;
 };
 
@@ -37,6 +39,8 @@ std::unique_ptr<Simulation> drum_sim(const DrumCase& c) {
   s.threads = c.threads;
   s.skin = c.skin;
   s.contact_chunk = c.chunk;
+  s.reorder_every = c.reorder_every;
+  s.reorder_min_spheres = 0;  // renumber this small system too
   DrumConfig d;
   d.inner_diameter = c.D;
   d.inner_length = c.L;
@@ -101,13 +105,16 @@ TEST_CASE("drum: a frictional bed co-rotates with a slow drum, a frictionless on
 }
 
 TEST_CASE("drum: results are bitwise identical with 1 and 2 threads", "[engine][verification]") {
-  // Reference: the fixed-order reduction (per-sphere CSR lists in slot order) makes every floating-point sum
-  // independent of the thread count. Small chunks so that both threads really take part.
+  // Reference: the fixed-order reduction (each body gets its contacts in slot order) makes every floating-point sum
+  // independent of the thread count; so does the renumbering of the bodies in space order (a function of the
+  // positions only). Small chunks so that both threads really take part.
   DrumCase c;
   c.D = 0.06;
   c.L = 0.016;
   c.start = 0.05;
   c.chunk = 64;
+  c.reorder_every = GENERATE(0, 3);
+  INFO("reorder_every " << c.reorder_every);
   auto a = drum_sim(c);
   c.threads = 2;
   auto b = drum_sim(c);
@@ -143,6 +150,100 @@ TEST_CASE("contact history survives neighbour rebuilds", "[engine][verification]
   for (std::size_t k = 0; k < a->state().bodies.size(); ++k)
     worst = std::max(worst, (a->state().bodies.x[k] - b->state().bodies.x[k]).norm());
   CHECK(worst < 1e-12);
+}
+
+TEST_CASE("renumbering the bodies in space order keeps every contact's history and orientation",
+          "[engine][verification]") {
+  // Reference: a renumbering changes which array index holds a body, not the physics. Each contact keeps its
+  // history and its orientation (i is the sphere of the lower body id, whatever the indices), so a run renumbered
+  // at every neighbour rebuild follows the one never renumbered, body by body (matched by id), to rounding: only
+  // the order in which a body's contact forces are summed changes. Measured: the velocities agree to 1e-11 m/s
+  // over these 1500 steps (the rounding differences grow slowly in the turning bed, to micrometres after 4000
+  // steps). A renumbering that dropped the history jumps the difference to 1e-3 m/s at once; one that turned a
+  // contact around (a tangential spring of the wrong sign) likewise.
+  DrumCase c;
+  c.start = 0.1;
+  c.skin = 2e-5;  // frequent rebuilds: many renumberings of a loaded bed
+  auto a = drum_sim(c);
+  c.reorder_every = 1;
+  auto b = drum_sim(c);
+  const auto& ba = a->state().bodies;
+  const auto& bb = b->state().bodies;
+  REQUIRE(ba.size() == bb.size());
+  Real worst = 0;  // largest velocity difference of a body (by id) over the run, m/s
+  for (int k = 0; k < 1500; ++k) {
+    a->step();
+    b->step();
+    for (std::size_t q = 0; q < bb.size(); ++q)
+      worst = std::max(worst, (bb.v[q] - ba.v[static_cast<std::size_t>(bb.id[q])]).norm());
+  }
+  std::size_t moved = 0;  // bodies whose index the renumbering changed
+  for (std::size_t k = 0; k < bb.size(); ++k) {
+    REQUIRE(ba.id[k] == static_cast<Index>(k));  // never renumbered
+    if (bb.id[k] != static_cast<Index>(k)) ++moved;
+  }
+  INFO("rebuilds " << b->n_rebuilds() << ", bodies renumbered " << moved << " of " << bb.size() << ", contacts "
+                   << b->n_contacts() << ", largest velocity difference " << worst << " m/s");
+  CHECK(b->n_rebuilds() > 500);
+  CHECK(moved > bb.size() / 2);
+  CHECK(b->n_contacts() > 30);
+  CHECK(worst < 1e-9);
+}
+
+TEST_CASE("a contact keeps its history and orientation when a renumbering swaps its two bodies",
+          "[engine][verification]") {
+  // Three spheres on a floor: C pins the origin of the linked cells; A, balanced on B slightly to the -x side, rolls
+  // down B's flank (a sticking contact: the tangential spring is below the Coulomb limit, so its history matters) and
+  // crosses a cell boundary that B stays right of. At a rebuild during the contact A's cell comes before B's and the
+  // renumbering puts A before B. Every body's contacts come in the same slot order in both runs, so the run
+  // renumbered at every rebuild must equal the one never renumbered bit for bit (bodies matched by id): the contact
+  // keeps its spring and its orientation (i = the sphere of the lower body id). Checked: orienting pairs by index
+  // instead drops that contact's history at the swap and fails here.
+  const auto run = [](int reorder_every, bool& swapped_in_contact) {
+    SimulationSetup s;
+    const Index mp = s.materials.add(material("p", 1e6, 0.3, 1000));
+    s.interactions = InteractionTable(1);
+    set_pair(s.interactions, 0, 0, 0.5, 0.8, 0.05);
+    const Real r = 2e-3, c = 4.5e-3;
+    s.shapes = {sphere_class(r, mp)};
+    s.contact = model(HMCdt{});
+    s.dt_rayleigh_fraction = 0.3;
+    s.skin = 1e-5;  // frequent rebuilds
+    s.cell_size = c;
+    s.reorder_every = reorder_every;
+    s.reorder_min_spheres = 0;
+    s.walls.push_back(plane(Vec3::Zero(), Vec3::UnitZ(), mp));
+    auto sim = std::make_unique<Simulation>(std::move(s));
+    // cells of edge c from C: B and A in the same cell at first (B first: it was added first), A's cell first
+    // once A is left of x = c
+    const Vec3 xb(5.0e-3, 2 * c, r), d(-0.3e-3, 0, std::sqrt(4 * r * r - 0.09e-6));
+    sim->add_body(0, xb, Quat::Identity(), Vec3::Zero());                  // B, id 0
+    sim->add_body(0, xb + d, Quat::Identity(), Vec3::Zero());              // A, id 1
+    sim->add_body(0, Vec3(0, 0, r), Quat::Identity(), Vec3::Zero());       // C, id 2
+    swapped_in_contact = false;
+    bool b_first = false;  // B came before A in the arrays while the two touched
+    for (int k = 0; k < 3000; ++k) {
+      sim->step();
+      const auto cs = sim->contacts();
+      const bool ab = std::any_of(cs.begin(), cs.end(), [](const ContactRecord& q) { return q.j >= 0; });
+      if (ab) {
+        const auto& b = sim->state().bodies;
+        const auto at = [&](Index id) { return std::find(b.id.begin(), b.id.end(), id) - b.id.begin(); };
+        if (at(0) < at(1)) b_first = true;
+        else if (b_first) swapped_in_contact = true;
+      }
+    }
+    const auto& b = sim->state().bodies;
+    std::vector<Vec3> x(b.size());
+    for (std::size_t k = 0; k < b.size(); ++k) x[static_cast<std::size_t>(b.id[k])] = b.x[k];
+    return x;
+  };
+  bool swapped0 = false, swapped1 = false;
+  const auto x0 = run(0, swapped0);
+  const auto x1 = run(1, swapped1);
+  CHECK(swapped1);           // the renumbered run really put A first while A and B touched
+  CHECK(x0[1].x() < 4.5e-3);  // A rolled off B's flank
+  CHECK(bitwise_equal(x0, x1));
 }
 
 TEST_CASE("contact history is dropped when the contact opens", "[engine][verification]") {

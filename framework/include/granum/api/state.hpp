@@ -21,6 +21,9 @@ struct BodyArrays {
   std::vector<Index> shape;   // shape class id (ShapeLibrary index)
   std::vector<Index> first_sphere;  // spheres of body b: [first_sphere[b], first_sphere[b] + n_spheres[b])
   std::vector<Index> n_spheres;
+  // Identity: the body's number in the order bodies were added (0, 1, ...). The engine may renumber the arrays
+  // (spatial sorting at neighbour rebuilds, SimulationSetup::reorder_every); a body keeps its id.
+  std::vector<Index> id;
   std::size_t size() const { return x.size(); }
 };
 

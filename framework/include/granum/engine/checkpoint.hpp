@@ -19,7 +19,7 @@
 
 namespace granum {
 
-inline constexpr std::uint32_t kCheckpointFormat = 1;
+inline constexpr std::uint32_t kCheckpointFormat = 2;  // 2: body ids and the renumbering count
 
 struct CheckpointHeader {
   std::string granum_version;

@@ -76,6 +76,13 @@ struct SimulationSetup {
   int threads = 1;                // 0 = OpenMP default
   Real skin = 0;                  // Verlet skin, m; 0 = 0.2 x smallest sphere diameter
   Real cell_size = 0;             // linked-cell edge, m; 0 = largest sphere diameter + skin
+  // Every this many neighbour rebuilds (from the first), bodies are renumbered in the order of the linked cells, so
+  // that neighbours in space are neighbours in memory (a randomly inserted bed runs at half speed otherwise). Body
+  // indices into state() then change; BodyArrays::id does not. 0 = never (the order bodies were added in stays).
+  int reorder_every = 0;
+  // Smaller systems are not renumbered: their arrays stay in the caches anyway (4096 spheres with their neighbour
+  // slots are about the size of one core's 1 MiB L2), and a renumbering changes the rounding of their sums.
+  std::size_t reorder_min_spheres = 4096;
   std::filesystem::path output_dir;
   spdlog::logger* log = nullptr;
   std::function<void(const Progress&)> progress;  // called about every progress_interval_s of wall clock
@@ -159,8 +166,10 @@ class GRANUM_API Simulation final : public InsertionTarget {
   std::map<std::string, std::size_t> memory_bytes() const;
 
   // --- state
+  // Body k of the arrays is body state().bodies.id[k]; with SimulationSetup::reorder_every > 0 a neighbour rebuild
+  // may renumber the arrays (add_body's return value is the id).
   const ParticleState& state() const;
-  // Sets a body's velocity and angular velocity (world); for tests and inserters.
+  // Sets the velocity and angular velocity (world) of the body at index `body` of state(); for tests and inserters.
   void set_body_velocity(Index body, const Vec3& v, const Vec3& omega);
   Real time() const;
   long long step_count() const;
