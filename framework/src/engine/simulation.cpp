@@ -284,27 +284,13 @@ void Simulation::Impl::reorder_bodies() {
       from.push_back(s);
     }
   }
-  permute(b.x, order);
-  permute(b.v, order);
-  permute(b.q, order);
-  permute(b.L, order);
-  permute(b.omega, order);
-  permute(b.force, order);
-  permute(b.torque, order);
-  permute(b.mass, order);
-  permute(b.inertia, order);
-  permute(b.shape, order);
-  permute(b.n_spheres, order);
-  permute(b.id, order);
+  b.for_each_array([&](auto& a) { permute(a, order); });  // first_sphere and sp.body: recomputed below
   Index next = 0;
   for (std::size_t k = 0; k < nb; ++k) {
     b.first_sphere[k] = next;
     next += b.n_spheres[k];
   }
-  permute(sp.x, from);
-  permute(sp.offset, from);
-  permute(sp.radius, from);
-  permute(sp.material, from);
+  sp.for_each_array([&](auto& a) { permute(a, from); });
   permute(lone, from);
   permute(ccount, from);
   permute(x_build, from);

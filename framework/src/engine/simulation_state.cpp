@@ -94,27 +94,11 @@ void Simulation::save_state(ByteWriter& w) const {
   w.put<std::int32_t>(m.H);
   const auto& b = m.st.bodies;
   w.section("bodies");
-  w.put(b.x);
-  w.put(b.v);
-  w.put(b.q);
-  w.put(b.L);
-  w.put(b.omega);
-  w.put(b.force);
-  w.put(b.torque);
-  w.put(b.mass);
-  w.put(b.inertia);
-  w.put(b.shape);
-  w.put(b.first_sphere);
-  w.put(b.n_spheres);
-  w.put(b.id);
+  b.for_each_array([&](const auto& a) { w.put(a); });
   w.put(m.n_reorders);
   const auto& sp = m.st.spheres;
   w.section("spheres");
-  w.put(sp.x);
-  w.put(sp.offset);
-  w.put(sp.radius);
-  w.put(sp.body);
-  w.put(sp.material);
+  sp.for_each_array([&](const auto& a) { w.put(a); });
   w.put(m.lone);
   w.put(m.ccount);
   w.put(m.x_build);
@@ -185,25 +169,10 @@ void Simulation::load_state(ByteReader& r) {
     throw CheckpointError("checkpoint was written with a contact model keeping a different amount of history");
   auto& b = m.st.bodies;
   r.section("bodies");
-  r.get(b.x);
-  r.get(b.v);
-  r.get(b.q);
-  r.get(b.L);
-  r.get(b.omega);
-  r.get(b.force);
-  r.get(b.torque);
-  r.get(b.mass);
-  r.get(b.inertia);
-  r.get(b.shape);
-  r.get(b.first_sphere);
-  r.get(b.n_spheres);
-  r.get(b.id);
+  b.for_each_array([&](auto& a) { r.get(a); });
   r.get(m.n_reorders);
   const std::size_t nb = b.x.size();
-  for (const auto* v : {&b.v, &b.L, &b.omega, &b.force, &b.torque, &b.inertia}) require(v->size() == nb, "body arrays");
-  require(b.q.size() == nb && b.mass.size() == nb && b.shape.size() == nb && b.first_sphere.size() == nb &&
-              b.n_spheres.size() == nb && b.id.size() == nb,
-          "body arrays");
+  b.for_each_array([&](const auto& a) { require(a.size() == nb, "body arrays"); });
   {  // the ids are a permutation of 0 .. nb - 1
     std::vector<std::uint8_t> seen(nb, 0);
     for (Index id : b.id) {
@@ -213,19 +182,13 @@ void Simulation::load_state(ByteReader& r) {
   }
   auto& sp = m.st.spheres;
   r.section("spheres");
-  r.get(sp.x);
-  r.get(sp.offset);
-  r.get(sp.radius);
-  r.get(sp.body);
-  r.get(sp.material);
+  sp.for_each_array([&](auto& a) { r.get(a); });
   r.get(m.lone);
   r.get(m.ccount);
   r.get(m.x_build);
   const std::size_t ns = sp.x.size();
-  require(sp.offset.size() == ns && sp.radius.size() == ns && sp.body.size() == ns && sp.material.size() == ns &&
-              m.lone.size() == ns && m.ccount.size() == ns &&
-              m.x_build.size() == ns,
-          "sphere arrays");
+  sp.for_each_array([&](const auto& a) { require(a.size() == ns, "sphere arrays"); });
+  require(m.lone.size() == ns && m.ccount.size() == ns && m.x_build.size() == ns, "sphere arrays");
   Index next = 0;
   for (std::size_t k = 0; k < nb; ++k) {
     require(b.shape[k] >= 0 && static_cast<std::size_t>(b.shape[k]) < m.s.shapes.size(), "body shape class");

@@ -25,6 +25,17 @@ struct BodyArrays {
   // (spatial sorting at neighbour rebuilds, SimulationSetup::reorder_every); a body keeps its id.
   std::vector<Index> id;
   std::size_t size() const { return x.size(); }
+  // f(array) for every per-body array above, in this order: the one list that the checkpoint and the engine's
+  // renumbering walk (a field added here is saved and renumbered with the others).
+  template <class F>
+  void for_each_array(F&& f) {
+    f(x), f(v), f(q), f(L), f(omega), f(force), f(torque), f(mass), f(inertia), f(shape), f(first_sphere),
+        f(n_spheres), f(id);
+  }
+  template <class F>
+  void for_each_array(F&& f) const {
+    const_cast<BodyArrays&>(*this).for_each_array([&](const auto& a) { f(a); });
+  }
 };
 
 struct SphereArrays {
@@ -34,6 +45,14 @@ struct SphereArrays {
   std::vector<Index> body;    // owning body
   std::vector<Index> material;
   std::size_t size() const { return x.size(); }
+  template <class F>  // as BodyArrays::for_each_array
+  void for_each_array(F&& f) {
+    f(x), f(offset), f(radius), f(body), f(material);
+  }
+  template <class F>
+  void for_each_array(F&& f) const {
+    const_cast<SphereArrays&>(*this).for_each_array([&](const auto& a) { f(a); });
+  }
 };
 
 struct ParticleState {
