@@ -240,7 +240,7 @@ void Simulation::Impl::rebuild_bin() {
     cell_sphere[q] = CellSphere{sp.x[j].x(), sp.x[j].y(), sp.x[j].z(), sp.radius[j],
                                 st.bodies.id[static_cast<std::size_t>(sp.body[j])], static_cast<Index>(j)};
   }
-  // pairs, found from the lower sphere index, in blocks of consecutive i (deterministic concatenation)
+  // pairs, each found from its sphere of the lower body id, in blocks of consecutive i (deterministic concatenation)
   pair_blocks = std::max<std::size_t>(1, std::min<std::size_t>(n / 256 + 1, 64 * static_cast<std::size_t>(threads)));
   block_pairs.resize(pair_blocks);
   pair_block_size = (n + pair_blocks - 1) / pair_blocks;
@@ -485,42 +485,40 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
   for (std::size_t q = 0; q < n_pairs; ++q) {
     ContactIn& c = sc.in[q];
     const std::size_t k = static_cast<std::size_t>(sc.slot[q]);
-    {
-      const std::size_t i = static_cast<std::size_t>(pi[k]), j = static_cast<std::size_t>(pj[k]);
-      const Vec3 d = sp.x[i] - sp.x[j];
-      const Real ri = sp.radius[i], rj = sp.radius[j];
-      const Real rs = ri + rj;
-      const Real dist = std::sqrt(d.squaredNorm());
-      c.n = d * (1.0 / dist);
-      c.overlap = rs - dist;
-      const std::size_t bi = static_cast<std::size_t>(sp.body[i]), bj = static_cast<std::size_t>(sp.body[j]);
-      // lever arms from the body COM to the contact point; for a lone sphere (centre = COM) exactly -c_i n / +c_j n
-      const Real ci = ri - 0.5 * c.overlap, cj = rj - 0.5 * c.overlap;
-      Vec3 pci, pcj;
-      if (lone[i]) {
-        pci = -ci * c.n;
-        c.arm_i = std::abs(ci);
-      } else {
-        pci = sp.x[i] - ci * c.n - b.x[bi];
-        c.arm_i = pci.norm();
-      }
-      if (lone[j]) {
-        pcj = cj * c.n;
-        c.arm_j = std::abs(cj);
-      } else {
-        pcj = sp.x[j] + cj * c.n - b.x[bj];
-        c.arm_j = pcj.norm();
-      }
-      c.v_rel = (b.v[bi] + b.omega[bi].cross(pci)) - (b.v[bj] + b.omega[bj].cross(pcj));
-      c.omega_i = b.omega[bi];
-      c.omega_j = b.omega[bj];
-      c.r_i = ri;
-      c.r_j = rj;
-      c.r_eff = ri * rj / rs;
-      c.m_eff = b.mass[bi] * b.mass[bj] / (b.mass[bi] + b.mass[bj]);
-      c.pair = sp.material[i] * nm + sp.material[j];
-      c.wall = false;
+    const std::size_t i = static_cast<std::size_t>(pi[k]), j = static_cast<std::size_t>(pj[k]);
+    const Vec3 d = sp.x[i] - sp.x[j];
+    const Real ri = sp.radius[i], rj = sp.radius[j];
+    const Real rs = ri + rj;
+    const Real dist = std::sqrt(d.squaredNorm());
+    c.n = d * (1.0 / dist);
+    c.overlap = rs - dist;
+    const std::size_t bi = static_cast<std::size_t>(sp.body[i]), bj = static_cast<std::size_t>(sp.body[j]);
+    // lever arms from the body COM to the contact point; for a lone sphere (centre = COM) exactly -c_i n / +c_j n
+    const Real ci = ri - 0.5 * c.overlap, cj = rj - 0.5 * c.overlap;
+    Vec3 pci, pcj;
+    if (lone[i]) {
+      pci = -ci * c.n;
+      c.arm_i = std::abs(ci);
+    } else {
+      pci = sp.x[i] - ci * c.n - b.x[bi];
+      c.arm_i = pci.norm();
     }
+    if (lone[j]) {
+      pcj = cj * c.n;
+      c.arm_j = std::abs(cj);
+    } else {
+      pcj = sp.x[j] + cj * c.n - b.x[bj];
+      c.arm_j = pcj.norm();
+    }
+    c.v_rel = (b.v[bi] + b.omega[bi].cross(pci)) - (b.v[bj] + b.omega[bj].cross(pcj));
+    c.omega_i = b.omega[bi];
+    c.omega_j = b.omega[bj];
+    c.r_i = ri;
+    c.r_j = rj;
+    c.r_eff = ri * rj / rs;
+    c.m_eff = b.mass[bi] * b.mass[bj] / (b.mass[bi] + b.mass[bj]);
+    c.pair = sp.material[i] * nm + sp.material[j];
+    c.wall = false;
     // gathered from this chunk's compact history before the kernel; written back over it after
     if (h) history_into(k, sc.hist.data() + q * h);
   }
@@ -532,35 +530,33 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
       continue;
     }
     ContactIn& c = sc.in[n];
-    {
-      const std::size_t i = static_cast<std::size_t>(wc[w].sphere);
-      const std::size_t bi = static_cast<std::size_t>(sp.body[i]);
-      const Real ri = sp.radius[i];
-      c.n = g.n;
-      c.overlap = g.overlap;
-      const Real ci = ri - 0.5 * g.overlap;
-      Vec3 pci;
-      if (lone[i]) {
-        pci = -ci * g.n;
-        c.arm_i = std::abs(ci);
-      } else {
-        pci = sp.x[i] - ci * g.n - b.x[bi];
-        c.arm_i = pci.norm();
-      }
-      c.v_rel = b.v[bi] + b.omega[bi].cross(pci) - g.wall_velocity;
-      c.omega_i = b.omega[bi];
-      c.omega_j.setZero();
-      c.r_i = ri;
-      c.r_j = 0;
-      c.r_eff = ri;
-      c.m_eff = b.mass[bi];
-      c.arm_j = 0;
-      // wall index: find the group of slot w (few walls: linear scan)
-      std::size_t wi = 0;
-      while (w >= wall_begin[wi + 1]) ++wi;
-      c.pair = sp.material[i] * nm + wall_part_mat[wi][static_cast<std::size_t>(g.part)];
-      c.wall = true;
+    const std::size_t i = static_cast<std::size_t>(wc[w].sphere);
+    const std::size_t bi = static_cast<std::size_t>(sp.body[i]);
+    const Real ri = sp.radius[i];
+    c.n = g.n;
+    c.overlap = g.overlap;
+    const Real ci = ri - 0.5 * g.overlap;
+    Vec3 pci;
+    if (lone[i]) {
+      pci = -ci * g.n;
+      c.arm_i = std::abs(ci);
+    } else {
+      pci = sp.x[i] - ci * g.n - b.x[bi];
+      c.arm_i = pci.norm();
     }
+    c.v_rel = b.v[bi] + b.omega[bi].cross(pci) - g.wall_velocity;
+    c.omega_i = b.omega[bi];
+    c.omega_j.setZero();
+    c.r_i = ri;
+    c.r_j = 0;
+    c.r_eff = ri;
+    c.m_eff = b.mass[bi];
+    c.arm_j = 0;
+    // wall index: find the group of slot w (few walls: linear scan)
+    std::size_t wi = 0;
+    while (w >= wall_begin[wi + 1]) ++wi;
+    c.pair = sp.material[i] * nm + wall_part_mat[wi][static_cast<std::size_t>(g.part)];
+    c.wall = true;
     sc.slot[n] = static_cast<Index>(k);
     if (h) history_into(k, sc.hist.data() + n * h);
     ++n;
