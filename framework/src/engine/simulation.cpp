@@ -471,6 +471,17 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
   // in five touches, a branch on it mispredicts often, and most slots need nothing more than this test. A slot that
   // does not touch has no history any more (not stored: it is zero).
   const std::size_t pend = std::min(end, np);
+  // The lever arm from the body COM of sphere i to the contact point, d away from the sphere's centre (|d| = |c|),
+  // and its length. For a lone sphere (centre = COM) exactly d and |c|: no square root.
+  const auto lever = [&](std::size_t i, std::size_t bi, const Vec3& d, Real c, Real& arm) -> Vec3 {
+    if (lone[i]) {
+      arm = std::abs(c);
+      return d;
+    }
+    const Vec3 p = sp.x[i] + d - b.x[bi];
+    arm = p.norm();
+    return p;
+  };
   std::size_t n = 0;
   for (std::size_t k = begin; k < pend; ++k) {
     const std::size_t i = static_cast<std::size_t>(pi[k]), j = static_cast<std::size_t>(pj[k]);
@@ -493,23 +504,8 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
     c.n = d * (1.0 / dist);
     c.overlap = rs - dist;
     const std::size_t bi = static_cast<std::size_t>(sp.body[i]), bj = static_cast<std::size_t>(sp.body[j]);
-    // lever arms from the body COM to the contact point; for a lone sphere (centre = COM) exactly -c_i n / +c_j n
-    const Real ci = ri - 0.5 * c.overlap, cj = rj - 0.5 * c.overlap;
-    Vec3 pci, pcj;
-    if (lone[i]) {
-      pci = -ci * c.n;
-      c.arm_i = std::abs(ci);
-    } else {
-      pci = sp.x[i] - ci * c.n - b.x[bi];
-      c.arm_i = pci.norm();
-    }
-    if (lone[j]) {
-      pcj = cj * c.n;
-      c.arm_j = std::abs(cj);
-    } else {
-      pcj = sp.x[j] + cj * c.n - b.x[bj];
-      c.arm_j = pcj.norm();
-    }
+    const Real ci = ri - 0.5 * c.overlap, cj = rj - 0.5 * c.overlap;  // the contact point is -c_i n / +c_j n away
+    const Vec3 pci = lever(i, bi, -ci * c.n, ci, c.arm_i), pcj = lever(j, bj, cj * c.n, cj, c.arm_j);
     c.v_rel = (b.v[bi] + b.omega[bi].cross(pci)) - (b.v[bj] + b.omega[bj].cross(pcj));
     c.omega_i = b.omega[bi];
     c.omega_j = b.omega[bj];
@@ -536,14 +532,7 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
     c.n = g.n;
     c.overlap = g.overlap;
     const Real ci = ri - 0.5 * g.overlap;
-    Vec3 pci;
-    if (lone[i]) {
-      pci = -ci * g.n;
-      c.arm_i = std::abs(ci);
-    } else {
-      pci = sp.x[i] - ci * g.n - b.x[bi];
-      c.arm_i = pci.norm();
-    }
+    const Vec3 pci = lever(i, bi, -ci * g.n, ci, c.arm_i);
     c.v_rel = b.v[bi] + b.omega[bi].cross(pci) - g.wall_velocity;
     c.omega_i = b.omega[bi];
     c.omega_j.setZero();
