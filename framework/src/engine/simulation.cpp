@@ -126,7 +126,7 @@ void Simulation::Impl::update_spheres(bool measure) {
   std::fill(thread_m2.begin(), thread_m2.end(), 0.0);
 #pragma omp parallel num_threads(nt(nb))
   {
-    const auto [k0, k1] = thread_range(nb);
+    const auto [k0, k1] = body_range();
     thread_m2[static_cast<std::size_t>(thread_id())] = update_sphere_range(k0, k1, measure);
   }
   disp2 = max_displacement();
@@ -550,6 +550,8 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
     if (h) history_into(k, sc.hist.data() + n * h);
     ++n;
   }
+  chunk_lo[chunk_id] = std::numeric_limits<Index>::max();
+  chunk_hi[chunk_id] = -1;
   if (n == 0) {
     if (h) chunk_hist[chunk_id].clear();
     return;
@@ -572,15 +574,20 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
   s.contact->compute(batch, ctx);
   Real e = 0;
   co.resize(n);  // grows to the largest chunk once; no allocation in the steady state
+  Index lo = chunk_lo[chunk_id], hi = chunk_hi[chunk_id];
   for (std::size_t q = 0; q < n; ++q) {
     const std::size_t k = static_cast<std::size_t>(sc.slot[q]);
     e += sc.out[q].energy;
-    co[q] = ContactForce{sc.out[q].force, sc.out[q].torque_i, sc.out[q].torque_j, k < np ? pi[k] : wc[k - np].sphere,
-                         k < np ? pj[k] : Index{-1}};
+    const Index i = k < np ? pi[k] : wc[k - np].sphere, j = k < np ? pj[k] : Index{-1};
+    co[q] = ContactForce{sc.out[q].force, sc.out[q].torque_i, sc.out[q].torque_j, i, j};
+    lo = std::min(lo, j < 0 ? i : std::min(i, j));
+    hi = std::max(hi, std::max(i, j));
     oidx[k] = static_cast<std::int32_t>(q);
     touch[k] = 1;
   }
   if (h) chunk_hist[chunk_id].assign(sc.hist.begin(), sc.hist.begin() + static_cast<std::ptrdiff_t>(n * h));
+  chunk_lo[chunk_id] = lo;
+  chunk_hi[chunk_id] = hi;
   energy = e;
 }
 
@@ -611,8 +618,84 @@ void Simulation::Impl::prepare_force_pass() {
   const std::size_t cs = static_cast<std::size_t>(chunk);
   n_chunks = (nslots() + cs - 1) / cs;
   chunk_energy.resize(n_chunks);
+  chunk_lo.resize(n_chunks);
+  chunk_hi.resize(n_chunks);
   if (chunk_out.size() < n_chunks) chunk_out.resize(n_chunks);
   if (chunk_hist.size() < n_chunks) chunk_hist.resize(n_chunks);
+  assign_chunks(team());
+}
+
+void Simulation::Impl::assign_chunks(int team_threads) {
+  // Thread t computes the chunks [chunk_begin[t], chunk_begin[t + 1]) and owns the bodies [body_split[t],
+  // body_split[t + 1]): the bodies of the spheres whose pair slots lie in those chunks (pairs are sorted by their
+  // first sphere), so a thread's contacts are mostly those of its own bodies. The cut between two threads is the
+  // chunk boundary that best balances their work, counted as slots + kSphereWork per sphere (the per-sphere work of
+  // a step: integration, sphere update, reduction). Wall slots follow the pairs; their chunks go to the last thread.
+  // An equal split of the bodies instead left thread 0 with 1.6x the slots of thread 1 in drum_spheres: a pair is
+  // listed under the sphere of the lower body id, and ids ascend along the renumbered order.
+  constexpr Real kSphereWork = 1.5;  // slots' worth of work per sphere (1-thread drum_spheres profile, session 8)
+  const std::size_t nt = static_cast<std::size_t>(team_threads), nb = st.bodies.size(), ns = st.spheres.size();
+  const std::size_t np = P(), nsl = nslots();
+  // the first sphere of chunk c's slots, and the work before it
+  const auto first_sphere_of = [&](std::size_t c) -> std::size_t {
+    const std::size_t k = c << chunk_shift;
+    return k < np ? static_cast<std::size_t>(pi[k]) : ns;
+  };
+  const auto work_before = [&](std::size_t c) {
+    return static_cast<Real>(std::min(nsl, c << chunk_shift)) + kSphereWork * static_cast<Real>(first_sphere_of(c));
+  };
+  const Real total = static_cast<Real>(nsl) + kSphereWork * static_cast<Real>(ns);
+  chunk_begin.assign(nt + 1, n_chunks);
+  body_split.assign(nt + 1, nb);
+  chunk_begin[0] = 0;
+  body_split[0] = 0;
+  std::size_t c = 0;
+  for (std::size_t t = 1; t < nt; ++t) {
+    const Real target = total * static_cast<Real>(t) / static_cast<Real>(nt);
+    while (c < n_chunks && work_before(c + 1) <= target) ++c;
+    if (c < n_chunks && target - work_before(c) > work_before(c + 1) - target) ++c;  // the nearer boundary
+    chunk_begin[t] = c;
+    const std::size_t s0 = first_sphere_of(c);
+    // the body of that sphere starts the next thread's bodies (a clump cut by the boundary goes with it)
+    body_split[t] = s0 < ns ? static_cast<std::size_t>(st.spheres.body[s0]) : nb;
+    body_split[t] = std::max(body_split[t], body_split[t - 1]);
+  }
+  if (chunk_queues < nt) {
+    chunk_queue = std::make_unique<ChunkQueue[]>(nt);
+    chunk_queues = nt;
+  }
+  for (std::size_t t = 0; t < nt; ++t) chunk_queue[t].front_back.store(0, std::memory_order_relaxed);
+  owner_team = team_threads;
+}
+
+void Simulation::Impl::run_chunks(Scratch& sc, const StepContext& ctx) {
+  const std::size_t nt = static_cast<std::size_t>(owner_team), me = static_cast<std::size_t>(thread_id());
+  const auto pack = [](std::size_t f, std::size_t b) { return static_cast<std::uint64_t>(f) | (static_cast<std::uint64_t>(b) << 32); };
+  // The queue of the last pass is empty (every chunk was taken); a thief that reads it before its owner refills it
+  // finds nothing to steal, which is safe.
+  std::atomic<std::uint64_t>& mine = chunk_queue[me].front_back;
+  mine.store(pack(chunk_begin[me], chunk_begin[me + 1]), std::memory_order_relaxed);
+  // take one chunk of queue q, from the front (own) or the back (stolen); false when it is empty
+  const auto take = [&](std::atomic<std::uint64_t>& q, bool front, std::size_t& c) {
+    std::uint64_t v = q.load(std::memory_order_relaxed);
+    for (;;) {
+      const std::size_t f = v & 0xffffffffu, b = v >> 32;
+      if (f >= b) return false;
+      const std::uint64_t w = front ? pack(f + 1, b) : pack(f, b - 1);
+      if (q.compare_exchange_weak(v, w, std::memory_order_relaxed)) {
+        c = front ? f : b - 1;
+        return true;
+      }
+    }
+  };
+  std::size_t c = 0;
+  while (take(mine, true, c)) process_chunk(c, sc, ctx, chunk_energy[c]);
+  // then the others', nearest neighbour first (the next thread's front is far from here: steal from its back all
+  // the same, the owner works its way up from the front)
+  for (std::size_t d = 1; d < nt; ++d) {
+    std::atomic<std::uint64_t>& other = chunk_queue[(me + nt - d) % nt].front_back;
+    while (take(other, false, c)) process_chunk(c, sc, ctx, chunk_energy[c]);
+  }
 }
 
 void Simulation::Impl::forces_in_region(const StepContext& ctx) {
@@ -659,10 +742,15 @@ void Simulation::Impl::forces_in_region(const StepContext& ctx) {
       if (region_error) return;
     }
   }
-  // contacts in chunks
+  // contacts in chunks, each by its owner (assign_chunks); the outputs do not depend on which thread computes them
+  Scratch& sc = scratch[static_cast<std::size_t>(thread_id())];
+  if (owner_team == team_size()) {
+    run_chunks(sc, ctx);
+#pragma omp barrier
+  } else {
 #pragma omp for schedule(dynamic)
-  for (std::size_t c = 0; c < n_chunks; ++c)
-    process_chunk(c, scratch[static_cast<std::size_t>(thread_id())], ctx, chunk_energy[c]);
+    for (std::size_t c = 0; c < n_chunks; ++c) process_chunk(c, sc, ctx, chunk_energy[c]);
+  }
   // in chunk order, so the sum does not depend on which thread took which chunk
 #pragma omp single nowait
   {
@@ -704,7 +792,8 @@ void Simulation::Impl::reduce_bodies(std::size_t b0, std::size_t b1, long long& 
     ++ccount[ii];
   };
   long long cpp = 0, cpw = 0;
-  for (std::size_t c = 0; c < n_chunks; ++c)
+  for (std::size_t c = 0; c < n_chunks; ++c) {
+    if (chunk_hi[c] < s0 || chunk_lo[c] >= s1) continue;  // none of this thread's spheres: not read at all
     for (const ContactForce& o : chunk_out[c]) {
       if (owned(o.i)) {
         add(o.i, o.f, o.ti);
@@ -713,6 +802,7 @@ void Simulation::Impl::reduce_bodies(std::size_t b0, std::size_t b1, long long& 
       }
       if (owned(o.j)) add(o.j, -o.f, o.tj);
     }
+  }
   const Vec3 g = s.gravity;
   for (std::size_t kb = b0; kb < b1; ++kb) b.force[kb] += b.mass[kb] * g;
   pp = cpp;
@@ -722,13 +812,12 @@ void Simulation::Impl::reduce_bodies(std::size_t b0, std::size_t b1, long long& 
 void Simulation::Impl::compute_forces(Real t_force) {
   for (auto& w : s.walls) w->set_time(t_force);
   const StepContext ctx{dt, t_force, step};
-  const std::size_t nb = st.bodies.size();
   begin_region();
 #pragma omp parallel num_threads(team())
   {
     forces_in_region(ctx);
     if (!region_error) {
-      const auto [b0, b1] = thread_range(nb);
+      const auto [b0, b1] = body_range();
       const std::size_t t = static_cast<std::size_t>(thread_id());
       reduce_bodies(b0, b1, thread_cpp[t], thread_cpw[t]);
     }
@@ -740,7 +829,6 @@ void Simulation::Impl::advance(Real t_force) {
   for (auto& w : s.walls) w->set_time(t_force);
   const StepContext ctx{dt, t_force, step};
   BodyArrays& b = st.bodies;
-  const std::size_t nb = b.size();
   const Integrator& integ = *s.integrator;
   begin_region();
   // Second order: bodies drift before the force, whose rebuild check uses the displacement measured right there.
@@ -750,16 +838,20 @@ void Simulation::Impl::advance(Real t_force) {
   pending_disp_valid = measure_before;
 #pragma omp parallel num_threads(team())
   {
-    const auto [b0, b1] = thread_range(nb);
     const std::size_t t = static_cast<std::size_t>(thread_id());
-    integ.pre_force(b, dt, b0, b1);
-    if (second_order) {
-      thread_m2[t] = update_sphere_range(b0, b1, measure_before);
-      // every thread's displacement is in thread_m2 after this barrier; forces_in_region combines them (pending_disp)
+    {
+      const auto [b0, b1] = body_range();
+      integ.pre_force(b, dt, b0, b1);
+      if (second_order) {
+        thread_m2[t] = update_sphere_range(b0, b1, measure_before);
+        // every thread's displacement is in thread_m2 after this barrier; forces_in_region combines them
 #pragma omp barrier
+      }
     }
     forces_in_region(ctx);
     if (!region_error) {
+      // the split may be new: a rebuild in the force pass re-balances it (every thread passed a barrier since)
+      const auto [b0, b1] = body_range();
       reduce_bodies(b0, b1, thread_cpp[t], thread_cpw[t]);
       integ.post_force(b, dt, b0, b1);
       // first order: the drift was in post_force; can_measure() is true here (the force pass has rebuilt if needed)

@@ -5,6 +5,8 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <atomic>
+#include <memory>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -119,6 +121,37 @@ struct Simulation::Impl {
   }
   // Contact chunks of this force pass (prepare_force_pass).
   std::size_t n_chunks = 0;
+  // The step's work split (assign_chunks, at each force pass after a rebuild): thread t computes contact chunks
+  // [chunk_begin[t], chunk_begin[t + 1]) and owns bodies [body_split[t], body_split[t + 1]) (drift, sphere update,
+  // reduction, kick), the bodies whose pairs those chunks hold. The two cores of the development machine are
+  // ~220 ns apart for a cache line (docs/performance.md, session 8): chunks handed out dynamically moved the contact
+  // outputs, histories and sphere data between the cores every step; now each stays with its owner. Built for a
+  // team of owner_team threads; a team of another size takes dynamic chunks and equal body shares.
+  std::vector<std::size_t> chunk_begin, body_split;
+  int owner_team = 0;
+  // Each thread's chunks of the pass as a two-ended queue: the owner takes them from the front, a thread done with
+  // its own steals from the back (the end nearest the thief's bodies for its left neighbour). The two cores need
+  // not be equally fast: on the development machine one ran a 1-thread benchmark 15-30 % slower than the other, so a
+  // fixed split would leave the faster one waiting. Front and back share one word: one compare-and-swap per chunk.
+  struct alignas(64) ChunkQueue {
+    std::atomic<std::uint64_t> front_back{0};  // front | back << 32; empty when front == back
+  };
+  std::unique_ptr<ChunkQueue[]> chunk_queue;
+  std::size_t chunk_queues = 0;
+  // The chunks of the pass, each computed once: own chunks first, then stolen ones (called by every thread).
+  void run_chunks(Scratch& sc, const StepContext& ctx);
+  std::pair<std::size_t, std::size_t> body_range() const {  // this thread's bodies in a parallel region
+    const std::size_t t = static_cast<std::size_t>(thread_id());
+    if (owner_team == team_size() && body_split.size() == static_cast<std::size_t>(owner_team) + 1 &&
+        body_split.back() == st.bodies.size())
+      return {body_split[t], body_split[t + 1]};
+    return thread_range(st.bodies.size());
+  }
+  // The lowest and highest sphere index among chunk c's touching contacts (lo > hi: none): the reduction skips
+  // the chunks that hold none of a thread's spheres (most of the other threads' chunks, once bodies are in
+  // space order), instead of reading them across the cores.
+  std::vector<Index> chunk_lo, chunk_hi;
+  void assign_chunks(int team_threads);  // chunk_of_thread / chunk_begin for this pass (serial)
   // Per-thread partial results of a parallel region, combined in thread order after it.
   std::vector<Real> thread_m2;
   Real max_displacement() const {  // over thread_m2, keeping a NaN
