@@ -11,6 +11,7 @@
 #   scripts/sanitize.sh                        build + run the suite
 #   GRANUM_ASAN_JOBS=2 scripts/sanitize.sh     build jobs (default: nproc)
 #   GRANUM_ASAN_TARGETS="test_io test_geometry" scripts/sanitize.sh   only these test targets (and their tests)
+#   GRANUM_ASAN_UNITY=OFF scripts/sanitize.sh  compile file by file (default: unity build)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${GRANUM_ASAN_BUILD_DIR:-build-asan}
@@ -24,15 +25,20 @@ wanted=${GRANUM_ASAN_TARGETS:-}
 # GRANUM_SANITIZE (no fuzz targets). -O1: the tests run ~7x faster than at -O0 (measured: a study test 24 s vs 177 s).
 # -gline-tables-only: stack traces keep file:line; compiling is ~20 % faster than with full -g (measured on
 # engine/simulation.cpp: 22.6 s vs 29.8 s).
+# Unity build (CMAKE_UNITY_BUILD): each target's files compiled as a few merged files, so the heavy headers (Eigen,
+# fmt, spdlog, toml++, Catch2) are parsed a few times per target instead of once per file; the instrumented build
+# was the longest part of CI (docs/performance.md, session 8). The Release build of scripts/test.sh stays file by
+# file: it is the one that catches a file missing an #include that a unity batch would hide.
 cxx=${GRANUM_ASAN_CXX:-clang++-14}
+unity=${GRANUM_ASAN_UNITY:-ON}
 if command -v "$cxx" > /dev/null; then
   cmake -S . -B "$build" -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -gline-tables-only" \
-        -DGRANUM_BUILD_BENCHMARKS=OFF -DGRANUM_BUILD_TESTS=ON \
+        -DGRANUM_BUILD_BENCHMARKS=OFF -DGRANUM_BUILD_TESTS=ON -DCMAKE_UNITY_BUILD="$unity" \
         -DCMAKE_PROJECT_Granum_INCLUDE="$(pwd)/tests/fuzz/fuzz_hook.cmake" >/dev/null
 else
   echo "sanitize.sh: $cxx not found: g++ -fsanitize=address,undefined, no fuzz targets"
   cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
-        -DGRANUM_SANITIZE=ON -DGRANUM_BUILD_BENCHMARKS=OFF -DGRANUM_BUILD_TESTS=ON >/dev/null
+        -DGRANUM_SANITIZE=ON -DGRANUM_BUILD_BENCHMARKS=OFF -DGRANUM_BUILD_TESTS=ON -DCMAKE_UNITY_BUILD="$unity" >/dev/null
 fi
 
 filter=""

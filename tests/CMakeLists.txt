@@ -26,7 +26,7 @@ function(granum_unit_test module)
   endif()
   add_executable(test_${module} ${srcs} $<TARGET_OBJECTS:granum_catch_main>)
   target_link_libraries(test_${module} PRIVATE granum_${module} Catch2::Catch2 granum_warnings ${ARGN})
-  target_include_directories(test_${module} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")  # reduced_size.hpp
+  target_include_directories(test_${module} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")  # the shared test headers (reduced_size.hpp, ...)
   target_compile_definitions(test_${module} PRIVATE
     GRANUM_TEST_DATA_DIR="${GRANUM_TEST_DATA_DIR}"
     GRANUM_SHARED_DIR="${GRANUM_SHARED_DIR}"
@@ -38,6 +38,12 @@ endfunction()
 foreach(m core io geometry analysis output study trace engine scenario campaign)
   granum_unit_test(${m})
 endforeach()
+# A unity build (CMAKE_UNITY_BUILD=ON, as CI's scripts use) merges a target's files into a few; the trace tests'
+# files each define their own helpers of the same names (trace(), find()) in anonymous namespaces, which then
+# collide: that target is compiled file by file.
+if(TARGET test_trace)
+  set_target_properties(test_trace PROPERTIES UNITY_BUILD OFF)
+endif()
 if(GRANUM_FUZZ)
   foreach(t test_engine test_study)
     if(TARGET ${t})

@@ -3,6 +3,8 @@ add_subdirectory(${CMAKE_SOURCE_DIR}/tests/plugins ${CMAKE_BINARY_DIR}/test_plug
 
 file(GLOB srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 add_executable(test_integration ${srcs} $<TARGET_OBJECTS:granum_catch_main>)
+# file by file also in a unity build: its files define same-named helpers (Cli, Outcome, ...) in anonymous namespaces
+set_target_properties(test_integration PROPERTIES UNITY_BUILD OFF)
 target_link_libraries(test_integration PRIVATE granum Catch2::Catch2 nlohmann_json::nlohmann_json granum_warnings)
 target_include_directories(test_integration PRIVATE "${CMAKE_SOURCE_DIR}/tests")  # reduced_size.hpp
 get_property(plugin_targets GLOBAL PROPERTY GRANUM_PLUGIN_TARGETS)

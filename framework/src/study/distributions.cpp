@@ -6,10 +6,11 @@
 #include <boost/math/distributions/fisher_f.hpp>
 #include <boost/math/distributions/students_t.hpp>
 
+#include "granum/core/types.hpp"
+
 namespace granum::study {
 
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 bool ok(double df) { return std::isfinite(df) && df > 0; }
 }  // namespace
 

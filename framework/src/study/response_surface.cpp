@@ -12,12 +12,12 @@
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
+#include "granum/core/types.hpp"
 #include "granum/study/distributions.hpp"
 
 namespace granum::study {
 
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 Eigen::MatrixXd select_columns(const Eigen::MatrixXd& m, const std::vector<int>& cols) {
   Eigen::MatrixXd out(m.rows(), static_cast<long>(cols.size()));

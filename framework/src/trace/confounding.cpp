@@ -7,12 +7,12 @@
 
 #include <fmt/format.h>
 
+#include "granum/core/types.hpp"
 #include "trace/robust_internal.hpp"
 
 namespace granum::trace::detail {
 
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string point_text(const std::vector<std::string>& f, const Eigen::VectorXd& x) {
   std::string s;

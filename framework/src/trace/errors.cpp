@@ -2,14 +2,11 @@
 #include <cmath>
 #include <limits>
 
+#include "granum/core/types.hpp"
 #include "granum/study/distributions.hpp"
 #include "trace/trace_internal.hpp"
 
 namespace granum::trace {
-
-namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-}
 
 LackOfFit lack_of_fit(const TraceData& data, const Eigen::MatrixXd& x, const Eigen::VectorXd& z,
                       const Eigen::MatrixXd& extra) {

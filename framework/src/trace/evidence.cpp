@@ -4,14 +4,11 @@
 #include <cmath>
 #include <limits>
 
+#include "granum/core/types.hpp"
 #include "granum/study/distributions.hpp"
 #include "trace/robust_internal.hpp"
 
 namespace granum::trace::detail {
-
-namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-}
 
 void evaluate(CandidateResult& r, const SurrogateModel& m, const TraceData& d, const VariantFit& declared,
               const TraceOptions& o) {

@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "granum/core/types.hpp"
 #include "granum/study/distributions.hpp"
 #include "trace/robust_internal.hpp"
 
@@ -17,7 +18,6 @@ namespace granum::trace {
 using namespace detail;
 
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 bool is_factor_only(const Candidate& c) { return c.kind == CandidateKind::Term || c.kind == CandidateKind::Transform; }
 

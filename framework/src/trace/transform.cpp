@@ -4,10 +4,11 @@
 #include <cmath>
 #include <limits>
 
+#include "granum/core/types.hpp"
+
 namespace granum::trace {
 
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kDeg = M_PI / 180.0;
 // Below this |strength| the series expansion is used: it avoids 0/0 and loses nothing (the next term is O(s^2)).
 constexpr double kSmall = 1e-7;

@@ -7,11 +7,9 @@
 
 #include <boost/math/distributions/chi_squared.hpp>
 
-namespace granum::trace {
+#include "granum/core/types.hpp"
 
-namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-}
+namespace granum::trace {
 
 std::vector<int> all_rows(int n) {
   std::vector<int> r(static_cast<std::size_t>(n));

@@ -6,11 +6,12 @@
 #include <vector>
 
 #include "granum/geometry/mass_properties.hpp"
+#include "relative_error.hpp"
 
 using namespace granum;
 
 namespace {
-Real rel(Real a, Real b) { return std::abs(a - b) / std::abs(b); }
+using granum::test::rel;
 }  // namespace
 
 TEST_CASE("single sphere uses the exact closed form", "[mass]") {

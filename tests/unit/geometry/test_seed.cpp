@@ -10,11 +10,12 @@
 #include "granum/geometry/multisphere_axial.hpp"
 #include "granum/geometry/seed_catalogue.hpp"
 #include "granum/geometry/size_classes.hpp"
+#include "relative_error.hpp"
 
 using namespace granum;
 
 namespace {
-Real rel(Real a, Real b) { return std::abs(a - b) / std::abs(b); }
+using granum::test::rel;
 
 struct Row {
   Real length_mm, width_mm, volume_mm3, mass_mg, i_axial, i_trans;

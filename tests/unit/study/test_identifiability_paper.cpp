@@ -10,11 +10,12 @@
 #include "granum/study/posterior.hpp"
 #include "granum/study/random.hpp"
 #include "granum/study/response_surface.hpp"
+#include "paper_data_dir.hpp"
 
 using namespace granum::study;
 
 namespace {
-const std::string kPaper = std::string(GRANUM_SHARED_DIR) + "/data/paper/";
+using granum::test::kPaper;
 
 std::shared_ptr<const Surrogate> eq15_surrogate() {
   const auto t = granum::io::CsvTable::read(kPaper + "table7_ccd_particle_particle.csv");

@@ -8,12 +8,13 @@
 #include "granum/study/desirability.hpp"
 #include "granum/study/iso_line.hpp"
 #include "granum/study/response_surface.hpp"
+#include "paper_data_dir.hpp"
 
 using namespace granum::study;
 using granum::io::CsvTable;
 
 namespace {
-const std::string kPaper = std::string(GRANUM_SHARED_DIR) + "/data/paper/";
+using granum::test::kPaper;
 
 ResponseModel paper_model(const std::string& file, const std::string& f1, const std::string& f2, bool printed_average) {
   const CsvTable t = CsvTable::read(kPaper + file);

@@ -7,12 +7,13 @@
 #include "granum/io/csv_table.hpp"
 #include "granum/study/response_surface.hpp"
 #include "print_check.hpp"
+#include "paper_data_dir.hpp"
 
 using namespace granum::study;
 using granum::io::CsvTable;
 
 namespace {
-const std::string kPaper = std::string(GRANUM_SHARED_DIR) + "/data/paper/";
+using granum::test::kPaper;
 
 // Fits the quadratic model to a CCD table; `average` selects the printed average_deg column instead of the
 // unrounded mean of rep1..rep4.

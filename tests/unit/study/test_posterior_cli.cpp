@@ -12,12 +12,13 @@
 #include "granum/study/study_cli.hpp"
 #include "cli_test_helpers.hpp"
 #include "reduced_size.hpp"
+#include "paper_data_dir.hpp"
 
 using granum::study::run_study_cli;
 namespace fs = std::filesystem;
 
 namespace {
-const std::string kPaper = std::string(GRANUM_SHARED_DIR) + "/data/paper/";
+using granum::test::kPaper;
 const std::string kExample = std::string(GRANUM_SOURCE_DIR) + "/examples/paper/";
 fs::path temp_dir() { return granum::test::cli_temp_dir("granum_posterior_cli_test_"); }
 using granum::test::Capture;

@@ -11,12 +11,13 @@
 
 #include "granum/study/study_cli.hpp"
 #include "cli_test_helpers.hpp"
+#include "paper_data_dir.hpp"
 
 using granum::study::run_study_cli;
 namespace fs = std::filesystem;
 
 namespace {
-const std::string kPaper = std::string(GRANUM_SHARED_DIR) + "/data/paper/";
+using granum::test::kPaper;
 fs::path temp_dir() { return granum::test::cli_temp_dir("granum_study_cli_test_"); }
 using granum::test::Capture;
 double anova(const nlohmann::json& j, const std::string& source, const char* key) {

@@ -17,12 +17,13 @@
 #include "granum/study/response_surface.hpp"
 #include "granum/trace/trace.hpp"
 #include "granum/trace/trace_cli.hpp"
+#include "paper_data_dir.hpp"
 
 using namespace granum::trace;
 namespace fs = std::filesystem;
 
 namespace {
-const std::string kPaper = std::string(GRANUM_SHARED_DIR) + "/data/paper/";
+using granum::test::kPaper;
 
 TraceResult trace_table(const std::string& file, const std::string& f1, const std::string& f2,
                         std::vector<std::string> cands, ReplicateMode mode = ReplicateMode::Mean) {

@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <limits>
 
 namespace granum {
 
@@ -14,5 +15,6 @@ using Index = std::int32_t;
 
 inline constexpr Real kPi = 3.14159265358979323846;
 inline constexpr Real kDegPerRad = 180.0 / kPi;
+inline constexpr Real kNaN = std::numeric_limits<Real>::quiet_NaN();  // "no value" in statistics results
 
 }  // namespace granum
