@@ -25,13 +25,15 @@ default_build="$here/../build-perf"
 [[ $native == ON ]] && default_build="$here/../build-perf-native"
 build="${1:-$default_build}"
 cmake -S "$here/.." -B "$build" -DCMAKE_BUILD_TYPE=Release -DGRANUM_BUILD_BENCHMARKS=ON -DGRANUM_NATIVE=$native >/dev/null
-cmake --build "$build" --target drum_spheres drum_wheat bench_kernels -j"$(nproc)"
+cmake --build "$build" --target drum_spheres drum_wheat bench_kernels core_latency -j"$(nproc)"
 bin="$build/benchmarks"
 out="$bin/results.jsonl"
 : > "$out"
 threads=$(for ((r = 0; r < reps; ++r)); do printf '1,2,'; done)
 threads=${threads%,}
 echo "== OMP_WAIT_POLICY=$OMP_WAIT_POLICY native=$native; machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2-)"
+# how far apart the first two cores are (a cache line's round trip): what bounds the 2-thread gain
+[[ $(nproc) -ge 2 ]] && "$bin/core_latency" | tee -a "$out.log"
 if [[ $quick == 1 ]]; then
   "$bin/drum_spheres" --sizes 10000 --threads "$threads" --steps 2000 --settle-steps 4000 | tee -a "$out.log"
   "$bin/drum_wheat" --threads 1,2 --steps 300 --relax-steps 1500 | tee -a "$out.log"
@@ -46,6 +48,9 @@ import json, statistics, sys
 rows = [json.loads(l) for l in open(sys.argv[1])]
 groups = {}
 for r in rows:
+    if "sphere_steps_per_s" not in r:  # core_latency
+        print(f"{r['bench']}: cores {r['core_a']} and {r['core_b']}, round trip {r['round_trip_ns']} ns")
+        continue
     groups.setdefault((r["bench"], r.get("spheres"), r["threads"]), []).append(r["sphere_steps_per_s"])
 for (bench, n, th), v in sorted(groups.items(), key=lambda kv: (kv[0][0], kv[0][1] or 0, kv[0][2])):
     one = groups.get((bench, n, 1))

@@ -690,8 +690,8 @@ void Simulation::Impl::run_chunks(Scratch& sc, const StepContext& ctx) {
   };
   std::size_t c = 0;
   while (take(mine, true, c)) process_chunk(c, sc, ctx, chunk_energy[c]);
-  // then the others', nearest neighbour first (the next thread's front is far from here: steal from its back all
-  // the same, the owner works its way up from the front)
+  // then the other threads' chunks, each run from its back (its owner works from the front), the previous thread's
+  // first: the back of its run borders this thread's bodies
   for (std::size_t d = 1; d < nt; ++d) {
     std::atomic<std::uint64_t>& other = chunk_queue[(me + nt - d) % nt].front_back;
     while (take(other, false, c)) process_chunk(c, sc, ctx, chunk_energy[c]);

@@ -6,10 +6,10 @@
 
 #include <algorithm>
 #include <atomic>
-#include <memory>
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <memory>
 #include <random>
 #include <unordered_map>
 #include <utility>
@@ -130,7 +130,7 @@ struct Simulation::Impl {
   std::vector<std::size_t> chunk_begin, body_split;
   int owner_team = 0;
   // Each thread's chunks of the pass as a two-ended queue: the owner takes them from the front, a thread done with
-  // its own steals from the back (the end nearest the thief's bodies for its left neighbour). The two cores need
+  // its own steals from the back (for thread t + 1 stealing from t, the end next to its own bodies). The two cores need
   // not be equally fast: on the development machine one ran a 1-thread benchmark 15-30 % slower than the other, so a
   // fixed split would leave the faster one waiting. Front and back share one word: one compare-and-swap per chunk.
   struct alignas(64) ChunkQueue {
@@ -151,7 +151,7 @@ struct Simulation::Impl {
   // the chunks that hold none of a thread's spheres (most of the other threads' chunks, once bodies are in
   // space order), instead of reading them across the cores.
   std::vector<Index> chunk_lo, chunk_hi;
-  void assign_chunks(int team_threads);  // chunk_of_thread / chunk_begin for this pass (serial)
+  void assign_chunks(int team_threads);  // chunk_begin, body_split, empty queues for this pass (serial)
   // Per-thread partial results of a parallel region, combined in thread order after it.
   std::vector<Real> thread_m2;
   Real max_displacement() const {  // over thread_m2, keeping a NaN
