@@ -550,7 +550,7 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
     if (h) history_into(k, sc.hist.data() + n * h);
     ++n;
   }
-  chunk_lo[chunk_id] = std::numeric_limits<Index>::max();
+  chunk_lo[chunk_id] = std::numeric_limits<Index>::max();  // no touching contact: skipped by every reduction
   chunk_hi[chunk_id] = -1;
   if (n == 0) {
     if (h) chunk_hist[chunk_id].clear();
@@ -574,7 +574,7 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
   s.contact->compute(batch, ctx);
   Real e = 0;
   co.resize(n);  // grows to the largest chunk once; no allocation in the steady state
-  Index lo = chunk_lo[chunk_id], hi = chunk_hi[chunk_id];
+  Index lo = std::numeric_limits<Index>::max(), hi = -1;  // the chunk's lowest and highest sphere (chunk_lo/hi)
   for (std::size_t q = 0; q < n; ++q) {
     const std::size_t k = static_cast<std::size_t>(sc.slot[q]);
     e += sc.out[q].energy;
