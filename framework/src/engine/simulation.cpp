@@ -550,10 +550,10 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
     if (h) history_into(k, sc.hist.data() + n * h);
     ++n;
   }
-  chunk_lo[chunk_id] = std::numeric_limits<Index>::max();  // no touching contact: skipped by every reduction
-  chunk_hi[chunk_id] = -1;
   if (n == 0) {
     if (h) chunk_hist[chunk_id].clear();
+    chunk_lo[chunk_id] = std::numeric_limits<Index>::max();  // no touching contact: skipped by every reduction
+    chunk_hi[chunk_id] = -1;
     return;
   }
   for (std::size_t q = 0; q < n; ++q) {
@@ -660,16 +660,12 @@ void Simulation::Impl::assign_chunks(int team_threads) {
     body_split[t] = s0 < ns ? static_cast<std::size_t>(st.spheres.body[s0]) : nb;
     body_split[t] = std::max(body_split[t], body_split[t - 1]);
   }
-  if (chunk_queues < nt) {
-    chunk_queue = std::make_unique<ChunkQueue[]>(nt);
-    chunk_queues = nt;
-  }
+  if (chunk_queue.size() < nt) chunk_queue = std::vector<ChunkQueue>(nt);
   for (std::size_t t = 0; t < nt; ++t) chunk_queue[t].front_back.store(0, std::memory_order_relaxed);
-  owner_team = team_threads;
 }
 
 void Simulation::Impl::run_chunks(Scratch& sc, const StepContext& ctx) {
-  const std::size_t nt = static_cast<std::size_t>(owner_team), me = static_cast<std::size_t>(thread_id());
+  const std::size_t nt = static_cast<std::size_t>(owner_team()), me = static_cast<std::size_t>(thread_id());
   const auto pack = [](std::size_t f, std::size_t b) { return static_cast<std::uint64_t>(f) | (static_cast<std::uint64_t>(b) << 32); };
   // The queue of the last pass is empty (every chunk was taken); a thief that reads it before its owner refills it
   // finds nothing to steal, which is safe.
@@ -744,7 +740,7 @@ void Simulation::Impl::forces_in_region(const StepContext& ctx) {
   }
   // contacts in chunks, each by its owner (assign_chunks); the outputs do not depend on which thread computes them
   Scratch& sc = scratch[static_cast<std::size_t>(thread_id())];
-  if (owner_team == team_size()) {
+  if (owner_team() == team_size()) {
     run_chunks(sc, ctx);
 #pragma omp barrier
   } else {

@@ -9,7 +9,6 @@
 #include <cmath>
 #include <exception>
 #include <limits>
-#include <memory>
 #include <random>
 #include <unordered_map>
 #include <utility>
@@ -126,9 +125,9 @@ struct Simulation::Impl {
   // reduction, kick), the bodies whose pairs those chunks hold. The two cores of the development machine are
   // ~220 ns apart for a cache line (docs/performance.md, session 8): chunks handed out dynamically moved the contact
   // outputs, histories and sphere data between the cores every step; now each stays with its owner. Built for a
-  // team of owner_team threads; a team of another size takes dynamic chunks and equal body shares.
+  // team of owner_team() threads; a team of another size takes dynamic chunks and equal body shares.
   std::vector<std::size_t> chunk_begin, body_split;
-  int owner_team = 0;
+  int owner_team() const { return static_cast<int>(chunk_begin.size()) - 1; }  // -1 before the first split
   // Each thread's chunks of the pass as a two-ended queue: the owner takes them from the front, a thread done with
   // its own steals from the back (for thread t + 1 stealing from t, the end next to its own bodies). The two cores need
   // not be equally fast: on the development machine one ran a 1-thread benchmark 15-30 % slower than the other, so a
@@ -136,14 +135,12 @@ struct Simulation::Impl {
   struct alignas(64) ChunkQueue {
     std::atomic<std::uint64_t> front_back{0};  // front | back << 32; empty when front == back
   };
-  std::unique_ptr<ChunkQueue[]> chunk_queue;
-  std::size_t chunk_queues = 0;
+  std::vector<ChunkQueue> chunk_queue;  // one per thread of the split (never resized in place: atomics do not move)
   // The chunks of the pass, each computed once: own chunks first, then stolen ones (called by every thread).
   void run_chunks(Scratch& sc, const StepContext& ctx);
   std::pair<std::size_t, std::size_t> body_range() const {  // this thread's bodies in a parallel region
     const std::size_t t = static_cast<std::size_t>(thread_id());
-    if (owner_team == team_size() && body_split.size() == static_cast<std::size_t>(owner_team) + 1 &&
-        body_split.back() == st.bodies.size())
+    if (owner_team() == team_size() && body_split.back() == st.bodies.size())
       return {body_split[t], body_split[t + 1]};
     return thread_range(st.bodies.size());
   }
