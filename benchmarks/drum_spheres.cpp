@@ -5,11 +5,15 @@
 // thread count, which then runs `--warm` untimed steps (contact history builds up) and `--steps` timed steps.
 // Prints sphere-steps/s, contacts per sphere (sphere-sphere + wall, touching, per sphere) and peak RSS per sphere,
 // plus one JSON line per configuration (prefix "JSON ").
+// `--init DUMP` starts from a LIGGGHTS dump of the bed instead of settling (one size: the dump's; x, v, omega of
+// every sphere), so both codes time the same state (benchmarks/liggghts_side_by_side.sh).
 //   drum_spheres [--sizes 10000,60000] [--threads 1,2] [--steps 20000] [--settle-steps 5000] [--warm 200] [--chunk 2048]
+//                [--init DUMP]
 #include <chrono>
 #include <cstdio>
 
 #include "bench_common.hpp"
+#include "liggghts_dump.hpp"
 
 using namespace granum;
 using namespace granum::bench;
@@ -29,11 +33,22 @@ ShapeLibraryEntry sphere(Real r) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  check_args(argc, argv, {"--sizes", "--threads", "--steps", "--settle-steps", "--warm", "--dt-settle", "--chunk"},
+  check_args(argc, argv, {"--sizes", "--threads", "--steps", "--settle-steps", "--warm", "--dt-settle", "--chunk", "--init"},
              "drum_spheres [--sizes 10000,60000] [--threads 1,2] [--steps 20000] [--settle-steps 5000] [--warm 200] "
-             "[--dt-settle 2e-5] [--chunk 2048]");
+             "[--dt-settle 2e-5] [--chunk 2048] [--init LIGGGHTS_DUMP]");
   pin_malloc_mmap_threshold();  // as the granum program does: the peak RSS stays flat over rebuilds
-  const auto sizes = number_list<long>(arg_value(argc, argv, "--sizes", "10000,60000"));
+  const std::string init = arg_value(argc, argv, "--init", "");
+  Snapshot given;
+  if (!init.empty()) {
+    try {
+      given = read_liggghts_dump(init);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "drum_spheres: %s\n", e.what());
+      return 2;
+    }
+  }
+  const auto sizes = init.empty() ? number_list<long>(arg_value(argc, argv, "--sizes", "10000,60000"))
+                                  : std::vector<long>{static_cast<long>(given.x.size())};
   const auto threads = number_list<long>(arg_value(argc, argv, "--threads", "1,2"));
   const long steps = std::stol(arg_value(argc, argv, "--steps", "20000"));
   const long settle = std::stol(arg_value(argc, argv, "--settle-steps", "5000"));
@@ -47,8 +62,8 @@ int main(int argc, char** argv) {
     d.contact_chunk = chunk;
     d.length = n > 20000 ? 0.050 * static_cast<Real>(n) / 10000.0 : 0.050;
     // settle once (1 thread: deterministic, and on a shared machine the cheapest), untimed
-    Snapshot snap;
-    {
+    Snapshot snap = given;
+    if (init.empty()) {
       DrumSpec ds = d;
       ds.dt = dt_settle;
       ds.threads = 1;

@@ -81,15 +81,25 @@ class BatchedContactModel final : public ContactModel {
       for (Index b = 0; b < n_; ++b) table_[static_cast<std::size_t>(a * n_ + b)] = law_.mix(materials, pairs, a, b);
   }
 
-  void compute(ContactBatch& batch, const StepContext& ctx) const override {
+  // flatten: everything the law calls is inlined into this loop. Without it GCC left Eigen's 3-vector `a -= k * v`
+  // out of line in the composed laws (six calls per contact in hertz_mindlin + rolling/cdt), and each call spilled
+  // the loop's vector registers (none survive a call in the x86-64 ABI).
+  [[gnu::flatten]] void compute(ContactBatch& batch, const StepContext& ctx) const override {
     const std::size_t n = batch.size();
     const ContactIn* in = batch.in.data();
     ContactOut* out = batch.out.data();
     const typename Law::Pair* table = table_.data();
     const std::size_t stride = static_cast<std::size_t>(batch.history_stride);
     Real* h = batch.history ? batch.history + batch.history_offset : nullptr;
-    for (std::size_t k = 0; k < n; ++k)
-      law_.eval(in[k], out[k], h ? h + k * stride : nullptr, table[in[k].pair], ctx);
+    for (std::size_t k = 0; k < n; ++k) {
+      // Local copies: the laws' stores into o cannot alias c, so c's fields stay in registers across the composed
+      // laws (through the arrays, every store to out[k] forced the next law to reload in[k] and recompute what
+      // depends on it, e.g. sqrt(R* delta) in both the normal and the tangential law).
+      const ContactIn c = in[k];
+      ContactOut o = out[k];
+      law_.eval(c, o, h ? h + k * stride : nullptr, table[c.pair], ctx);
+      out[k] = o;
+    }
   }
 
   const Law& law() const { return law_; }
