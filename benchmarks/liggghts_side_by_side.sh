@@ -53,7 +53,7 @@ for ((r = 1; r <= reps; ++r)); do
     else "${mpi[@]}" liggghts -in in.drum_bench -var case "$c" -var nsteps "$steps" -var px 1 -var py 2 > lig.log; fi
     lt="$(loop_time lig.log)"
     lr="$(python3 -c "print($n * $steps / $lt)")"
-    lc="$(awk '$1 == '"$steps"' && NF >= 5 {print $4}' lig.log | tail -1)"
+    lc="$(awk '/^Loop time/ {print c} NF == 5 && $1 ~ /^[0-9]+$/ {c = $4}' lig.log | tail -1)"  # c_cnave, last thermo line
     "$drum" --init "$c.dump" --threads "$w" --steps "$steps" > granum.log 2> granum.err
     gr="$(sed -n 's/.*"sphere_steps_per_s":\([0-9.e+-]*\).*/\1/p' granum.log)"
     gc="$(sed -n 's/.*"contacts_per_sphere":\([0-9.]*\).*/\1/p' granum.log)"
@@ -61,13 +61,15 @@ for ((r = 1; r <= reps; ++r)); do
       "$r" "$w" "$lr" "$lt" "${lc:-?}" "$gr" "$gc" "$(python3 -c "print($gr / $lr)")"
     rate[$w,lig]+=" $lr"
     rate[$w,gra]+=" $gr"
+    rate[$w,ratio]+=" $(python3 -c "print($gr / $lr)")"
   done
 done
 median() { python3 -c "import statistics, sys; print(statistics.median(float(x) for x in sys.argv[1:]))" $1; }
 for w in 1 2; do
   ml="$(median "${rate[$w,lig]}")"
   mg="$(median "${rate[$w,gra]}")"
-  ratio="$(python3 -c "print(f'{$mg / $ml:.2f}')")"
-  printf "median, %d worker(s): LIGGGHTS %.3e, Granum %.3e sphere-steps/s: Granum / LIGGGHTS = %s (target >= 2)\n" "$w" "$ml" "$mg" "$ratio"
+  # the headline is the median of the per-repetition ratios: each pair ran back to back, in the same phase of the machine
+  ratio="$(python3 -c "print(f'{$(median "${rate[$w,ratio]}"):.2f}')")"
+  printf "median, %d worker(s): LIGGGHTS %.3e, Granum %.3e sphere-steps/s; median of the paired ratios Granum / LIGGGHTS = %s (target >= 2)\n" "$w" "$ml" "$mg" "$ratio"
   echo "JSON {\"bench\":\"liggghts_side_by_side\",\"spheres\":$n,\"workers\":$w,\"steps\":$steps,\"reps\":$reps,\"liggghts_sphere_steps_per_s\":$ml,\"granum_sphere_steps_per_s\":$mg,\"ratio\":$ratio,\"omp_wait_policy\":\"$OMP_WAIT_POLICY\"}"
 done
