@@ -49,10 +49,10 @@ elseif(GRANUM_WITH_MPI)
 endif()
 message(STATUS "Granum MPI run farm: ${GRANUM_MPI_FOUND} (GRANUM_WITH_MPI=${GRANUM_WITH_MPI})")
 
-# std::sqrt is one instruction only without errno: with it, GCC adds a branch and a library call for negative
-# arguments after every square root, which blocks if-conversion in the contact kernels (+5-10 % on the drum
-# benchmark's settled bed, docs/performance.md). Results are the same bit for bit (sqrt is correctly rounded
-# either way); nothing in Granum reads errno after a math function.
+# std::sqrt is one instruction only without errno: with it, GCC adds a test and a library call for negative
+# arguments after every square root of the contact kernels (measured with the kernel changes of session 9,
+# docs/performance.md). Results are the same bit for bit (sqrt is correctly rounded either way); nothing in Granum
+# reads errno after a math function.
 add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fno-math-errno>)
 
 # Warnings for Granum's own code only (never for third-party headers: they come in as SYSTEM).

@@ -82,7 +82,7 @@ class BatchedContactModel final : public ContactModel {
   }
 
   // flatten: everything the law calls is inlined into this loop. Without it GCC left Eigen's 3-vector `a -= k * v`
-  // out of line in the composed laws (six calls per contact in hertz_mindlin + rolling/cdt), and each call spilled
+  // out of line in the composed laws (six call sites in hertz_mindlin + rolling/cdt), and each call spilled
   // the loop's vector registers (none survive a call in the x86-64 ABI).
   [[gnu::flatten]] void compute(ContactBatch& batch, const StepContext& ctx) const override {
     const std::size_t n = batch.size();
