@@ -33,7 +33,8 @@ ShapeLibraryEntry sphere(Real r) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  check_args(argc, argv, {"--sizes", "--threads", "--steps", "--settle-steps", "--warm", "--dt-settle", "--chunk", "--init"},
+  check_args(argc, argv,
+             {"--sizes", "--threads", "--steps", "--settle-steps", "--warm", "--dt-settle", "--chunk", "--init"},
              "drum_spheres [--sizes 10000,60000] [--threads 1,2] [--steps 20000] [--settle-steps 5000] [--warm 200] "
              "[--dt-settle 2e-5] [--chunk 2048] [--init LIGGGHTS_DUMP]");
   pin_malloc_mmap_threshold();  // as the granum program does: the peak RSS stays flat over rebuilds

@@ -1,4 +1,4 @@
-// Reads a LIGGGHTS/LAMMPS text dump of spheres (`write_dump all custom FILE id x y z vx vy vz omegax omegay omegaz`)
+// Reads a LIGGGHTS/LAMMPS text dump of spheres (`dump D all custom N FILE id x y z vx vy vz omegax omegay omegaz`)
 // into a bench Snapshot, so drum_spheres can time its steps from the very bed LIGGGHTS times its own from
 // (benchmarks/liggghts_side_by_side.sh). Columns are found by name on the "ITEM: ATOMS" line; rows are sorted by id
 // so the bodies are added in the same order whatever the ranks that wrote the dump. A bad file stops with its line.
@@ -23,7 +23,9 @@ inline Snapshot read_liggghts_dump(const std::string& path) {
   std::map<std::string, std::size_t> col;
   std::string line;
   long lineno = 0;
-  const auto fail = [&](const std::string& what) { throw std::runtime_error(path + ":" + std::to_string(lineno) + ": " + what); };
+  const auto fail = [&](const std::string& what) {
+    throw std::runtime_error(path + ":" + std::to_string(lineno) + ": " + what);
+  };
   while (std::getline(in, line)) {
     ++lineno;
     if (line.rfind("ITEM: ATOMS", 0) != 0) continue;
@@ -31,7 +33,9 @@ inline Snapshot read_liggghts_dump(const std::string& path) {
     std::string name;
     for (std::size_t k = 0; h >> name; ++k) col[name] = k;
     for (const auto& c : need)
-      if (!col.count(c)) fail("expected a column '" + c + "' on the ITEM: ATOMS line (write_dump ... custom id x y z vx vy vz omegax omegay omegaz)");
+      if (!col.count(c))
+        fail("expected a column '" + c + "' on the ITEM: ATOMS line (dump ... custom id x y z vx vy vz omegax " +
+             "omegay omegaz, as benchmarks/liggghts/in.drum_dump)");
     break;
   }
   if (col.empty()) throw std::runtime_error(path + ": no 'ITEM: ATOMS' line: not a LIGGGHTS custom dump");
@@ -43,7 +47,8 @@ inline Snapshot read_liggghts_dump(const std::string& path) {
     std::vector<double> v;
     for (double x; r >> x;) v.push_back(x);
     if (v.empty()) continue;
-    if (v.size() < col.size()) fail("expected " + std::to_string(col.size()) + " numbers, found " + std::to_string(v.size()));
+    if (v.size() < col.size())
+      fail("expected " + std::to_string(col.size()) + " numbers, found " + std::to_string(v.size()));
     rows.emplace_back(static_cast<long>(v[col["id"]]), std::move(v));
   }
   if (rows.empty()) throw std::runtime_error(path + ": no atoms after the ITEM: ATOMS line");
