@@ -39,6 +39,8 @@ inline Snapshot read_liggghts_dump(const std::string& path) {
     break;
   }
   if (col.empty()) throw std::runtime_error(path + ": no 'ITEM: ATOMS' line: not a LIGGGHTS custom dump");
+  std::size_t at[10];  // the column of each of `need`, in its order
+  for (std::size_t k = 0; k < need.size(); ++k) at[k] = col[need[k]];
   std::vector<std::pair<long, std::vector<double>>> rows;
   while (std::getline(in, line)) {
     ++lineno;
@@ -49,18 +51,18 @@ inline Snapshot read_liggghts_dump(const std::string& path) {
     if (v.empty()) continue;
     if (v.size() < col.size())
       fail("expected " + std::to_string(col.size()) + " numbers, found " + std::to_string(v.size()));
-    rows.emplace_back(static_cast<long>(v[col["id"]]), std::move(v));
+    rows.emplace_back(static_cast<long>(v[at[0]]), std::move(v));
   }
   if (rows.empty()) throw std::runtime_error(path + ": no atoms after the ITEM: ATOMS line");
   std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   Snapshot s;
-  const auto vec = [&](const std::vector<double>& v, const char* a, const char* b, const char* c) {
-    return Vec3(v[col[a]], v[col[b]], v[col[c]]);
+  const auto vec = [&](const std::vector<double>& v, std::size_t first) {  // need[first .. first + 2]
+    return Vec3(v[at[first]], v[at[first + 1]], v[at[first + 2]]);
   };
   for (const auto& [id, v] : rows) {
-    s.x.push_back(vec(v, "x", "y", "z"));
-    s.v.push_back(vec(v, "vx", "vy", "vz"));
-    s.w.push_back(vec(v, "omegax", "omegay", "omegaz"));
+    s.x.push_back(vec(v, 1));
+    s.v.push_back(vec(v, 4));
+    s.w.push_back(vec(v, 7));
     s.q.push_back(Quat::Identity());
   }
   return s;

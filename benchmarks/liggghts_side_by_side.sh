@@ -57,11 +57,12 @@ for ((r = 1; r <= reps; ++r)); do
     "$drum" --init "$c.dump" --threads "$w" --steps "$steps" > granum.log 2> granum.err
     gr="$(sed -n 's/.*"sphere_steps_per_s":\([0-9.e+-]*\).*/\1/p' granum.log)"
     gc="$(sed -n 's/.*"contacts_per_sphere":\([0-9.]*\).*/\1/p' granum.log)"
+    q="$(python3 -c "print($gr / $lr)")"
     printf "rep %d, %d worker(s): LIGGGHTS %.3e sphere-steps/s (%s s, %s contacts/sphere), Granum %.3e (%s contacts/sphere): %.2fx\n" \
-      "$r" "$w" "$lr" "$lt" "${lc:-?}" "$gr" "$gc" "$(python3 -c "print($gr / $lr)")"
+      "$r" "$w" "$lr" "$lt" "${lc:-?}" "$gr" "$gc" "$q"
     rate[$w,lig]+=" $lr"
     rate[$w,gra]+=" $gr"
-    rate[$w,ratio]+=" $(python3 -c "print($gr / $lr)")"
+    rate[$w,ratio]+=" $q"
   done
 done
 median() { python3 -c "import statistics, sys; print(statistics.median(float(x) for x in sys.argv[1:]))" $1; }

@@ -2,7 +2,6 @@
 // Where the paper's published tables are (../shared/data/paper/, GRANUM_SHARED_DIR set by tests/CMakeLists.txt): one
 // definition for every test that reproduces a printed number (a per-file copy collides in a unity build).
 #include <string>
-#include "paper_data_dir.hpp"
 
 namespace granum::test {
 
