@@ -18,9 +18,17 @@
 #include <vector>
 
 #include "granum/api/contact_model.hpp"
+#include "granum/kernels/lanes.hpp"
 #include "granum/kernels/mixing.hpp"
 
 namespace granum::kernels {
+
+// A law that also evaluates kLanes contacts at once (lanes.hpp).
+template <class L>
+concept LaneLaw = requires(const L& law, const ContactLanes& c, OutLanes& o, Real* const* h,
+                           const typename L::Pair* const* p, const StepContext& ctx) {
+  law.eval_lanes(c, o, h, p, ctx);
+};
 
 template <class N, class T, class R>
 struct Compose {
@@ -58,9 +66,34 @@ struct Compose {
     tangential.eval(c, o, h + N::kHistory, p.t, ctx);
     rolling.eval(c, o, h + N::kHistory + T::kHistory, p.r, ctx);
   }
+  // Lanes when all three laws have them.
+  GRANUM_KERNEL_INLINE void eval_lanes(const ContactLanes& c, OutLanes& o, Real* const* h, const Pair* const* p,
+                                       const StepContext& ctx) const
+    requires(LaneLaw<N> && LaneLaw<T> && LaneLaw<R>)
+  {
+    const typename N::Pair* pn[kLanes];
+    const typename T::Pair* pt[kLanes];
+    const typename R::Pair* pr[kLanes];
+    Real* ht[kLanes];
+    Real* hr[kLanes];
+    for (int l = 0; l < kLanes; ++l) {
+      pn[l] = &p[l]->n;
+      pt[l] = &p[l]->t;
+      pr[l] = &p[l]->r;
+      ht[l] = h[l] + N::kHistory;
+      hr[l] = h[l] + N::kHistory + T::kHistory;
+    }
+    normal.eval_lanes(c, o, h, pn, ctx);
+    tangential.eval_lanes(c, o, ht, pt, ctx);
+    rolling.eval_lanes(c, o, hr, pr, ctx);
+  }
 };
 
-template <class Law>
+// How BatchedContactModel runs a law: over SIMD lanes where the law has them (lanes.hpp), else contact by contact.
+// scalar forces the second (the reference the lane form is tested against).
+enum class LoopForm { automatic, scalar };
+
+template <class Law, LoopForm kForm = LoopForm::automatic>
 class BatchedContactModel final : public ContactModel {
  public:
   explicit BatchedContactModel(Law law = Law{}) : law_(std::move(law)) {}
@@ -91,6 +124,10 @@ class BatchedContactModel final : public ContactModel {
     const typename Law::Pair* table = table_.data();
     const std::size_t stride = static_cast<std::size_t>(batch.history_stride);
     Real* h = batch.history ? batch.history + batch.history_offset : nullptr;
+    if constexpr (kForm == LoopForm::automatic && LaneLaw<Law>) {
+      compute_lanes(in, out, table, h, stride, n, ctx);
+      return;
+    }
     for (std::size_t k = 0; k < n; ++k) {
       // Local copies: the laws' stores into o cannot alias c, so c's fields stay in registers across the composed
       // laws (through the arrays, every store to out[k] forced the next law to reload in[k] and recompute what
@@ -103,9 +140,34 @@ class BatchedContactModel final : public ContactModel {
   }
 
   const Law& law() const { return law_; }
+  static constexpr bool uses_lanes() { return kForm == LoopForm::automatic && LaneLaw<Law>; }
   const typename Law::Pair& pair(Index a, Index b) const { return table_[static_cast<std::size_t>(a * n_ + b)]; }
 
  private:
+  // Blocks of kLanes contacts. The last block is padded with copies of its last contact (computed, not stored;
+  // their history goes to a scratch row), so every contact takes the same code path whatever the batch size.
+  [[gnu::flatten]] void compute_lanes(const ContactIn* in, ContactOut* out, const typename Law::Pair* table, Real* h,
+                                      std::size_t stride, std::size_t n, const StepContext& ctx) const {
+    Real scratch[kLanes][Law::kHistory > 0 ? Law::kHistory : 1] = {};
+    for (std::size_t k0 = 0; k0 < n; k0 += kLanes) {
+      const std::size_t count = std::min<std::size_t>(kLanes, n - k0);
+      std::array<std::size_t, kLanes> idx;
+      const typename Law::Pair* p[kLanes];
+      Real* hl[kLanes];
+      for (std::size_t l = 0; l < kLanes; ++l) {
+        idx[l] = k0 + std::min(l, count - 1);
+        p[l] = &table[in[idx[l]].pair];
+        hl[l] = scratch[l];
+        if (h && l < count) hl[l] = h + idx[l] * stride;
+        else if (h) std::copy_n(h + idx[l] * stride, Law::kHistory, scratch[l]);
+      }
+      const ContactLanes c = load_lanes(in, idx);
+      OutLanes o = load_lanes(out, idx);
+      law_.eval_lanes(c, o, hl, p, ctx);
+      store_lanes(o, out + k0, count);
+    }
+  }
+
   Law law_;
   Index n_ = 0;
   std::vector<typename Law::Pair> table_;

@@ -5,6 +5,7 @@
 // The attractive tail near separation is allowed (EDEM/LIGGGHTS default: realised COR = e exactly); the option
 // limit_force clamps F_n >= 0 (the COR then follows the mapping of §1.2).
 #include "granum/api/contact_model.hpp"
+#include "granum/kernels/lanes.hpp"
 #include "granum/kernels/mixing.hpp"
 
 namespace granum::kernels {
@@ -46,6 +47,23 @@ struct HertzNormal {
     o.fn = fn;
     o.fn_elastic = f_el;
     o.energy += 0.4 * f_el * c.overlap;  // integral of (4/3) E* sqrt(R) d^(3/2) = (2/5) F_el d
+  }
+
+  // eval() over kLanes contacts (lanes.hpp): the same operations in the same order.
+  GRANUM_KERNEL_INLINE void eval_lanes(const ContactLanes& c, OutLanes& o, Real* const* /*history*/,
+                                       const Pair* const* p, const StepContext& /*ctx*/) const {
+    const LReal e_star = pair_field(p, &Pair::e_star), beta = pair_field(p, &Pair::beta);
+    const LReal a = stdx::sqrt(c.r_eff * c.overlap);
+    const LReal sn = 2.0 * e_star * a;
+    const LReal f_el = (4.0 / 3.0) * e_star * a * c.overlap;
+    const LReal gamma_n = -2.0 * kSqrt5over6 * beta * stdx::sqrt(sn * c.m_eff);
+    const LReal vn = c.v_rel.dot(c.n);
+    LReal fn = f_el - gamma_n * vn;
+    if (limit_force) stdx::where(fn < 0.0, fn) = 0.0;
+    o.force += fn * c.n;
+    o.fn = fn;
+    o.fn_elastic = f_el;
+    o.energy += 0.4 * f_el * c.overlap;
   }
 };
 

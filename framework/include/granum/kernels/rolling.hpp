@@ -14,6 +14,7 @@
 //   on walls. tau_i = -M_tot, tau_j = +M_tot.
 // rolling/none: nothing.
 #include "granum/api/contact_model.hpp"
+#include "granum/kernels/lanes.hpp"
 #include "granum/kernels/mixing.hpp"
 
 namespace granum::kernels {
@@ -27,6 +28,8 @@ struct RollingNone {
   static ParamSchema pair_params() { return {}; }
   Pair mix(const MaterialTable&, const InteractionTable&, Index, Index) const { return {}; }
   GRANUM_KERNEL_INLINE void eval(const ContactIn&, ContactOut&, Real*, const Pair&, const StepContext&) const {}
+  GRANUM_KERNEL_INLINE void eval_lanes(const ContactLanes&, OutLanes&, Real* const*, const Pair* const*,
+                                       const StepContext&) const {}
 };
 
 struct RollingCdt {
@@ -74,6 +77,31 @@ struct RollingCdt {
         o.torque_i -= m;
         o.torque_j += m;
       }
+    }
+  }
+
+  // eval() over kLanes contacts (lanes.hpp): the same operations in the same order; a lane whose torque eval()
+  // skips (mu_r = 0, no spin, a wall's j side) keeps its torque unchanged through select().
+  GRANUM_KERNEL_INLINE void eval_lanes(const ContactLanes& c, OutLanes& o, Real* const*, const Pair* const* p,
+                                       const StepContext&) const {
+    const LReal mu_r = pair_field(p, &Pair::mu_r);
+    const LMask on = mu_r != 0.0;
+    if (!liggghts) {
+      const LReal f = mu_r * stdx::abs(o.fn);
+      const LReal wi2 = c.omega_i.squared_norm();
+      const LReal ti = f * (lever_radius ? c.r_i : c.arm_i) / stdx::sqrt(wi2);
+      o.torque_i = select(on && wi2 > 0.0, o.torque_i - ti * c.omega_i, o.torque_i);
+      const LReal wj2 = c.omega_j.squared_norm();
+      const LReal tj = f * (lever_radius ? c.r_j : c.arm_j) / stdx::sqrt(wj2);
+      o.torque_j = select(on && !c.wall && wj2 > 0.0, o.torque_j - tj * c.omega_j, o.torque_j);
+    } else {
+      LVec3 wr = c.omega_i - c.omega_j;
+      wr -= wr.dot(c.n) * c.n;
+      const LReal w2 = wr.squared_norm();
+      const LVec3 m = (mu_r * o.fn_elastic * c.r_eff / stdx::sqrt(w2)) * wr;
+      const LMask act = on && w2 > 0.0;
+      o.torque_i = select(act, o.torque_i - m, o.torque_i);
+      o.torque_j = select(act, o.torque_j + m, o.torque_j);
     }
   }
 };

@@ -9,6 +9,7 @@
 // v_t is the tangential part of ContactIn::v_rel, which the engine builds from the contact points' velocities
 // (translation + spin), so it is the full relative slip velocity.
 #include "granum/api/contact_model.hpp"
+#include "granum/kernels/lanes.hpp"
 #include "granum/kernels/mixing.hpp"
 
 namespace granum::kernels {
@@ -69,6 +70,41 @@ struct MindlinNoSlip {
     o.energy += 0.5 * st * s.squaredNorm();  // the spring at the current stiffness (S_t changes with the overlap)
     o.force += ft;
     const Vec3 nxf = n.cross(ft);
+    o.torque_i -= (c.r_i - 0.5 * c.overlap) * nxf;
+    o.torque_j -= (c.r_j - 0.5 * c.overlap) * nxf;
+  }
+
+  // eval() over kLanes contacts (lanes.hpp): the same operations in the same order; the sticking, sliding and
+  // frictionless results are all computed and each lane selects its own.
+  GRANUM_KERNEL_INLINE void eval_lanes(const ContactLanes& c, OutLanes& o, Real* const* h, const Pair* const* p,
+                                       const StepContext& ctx) const {
+    const LReal g_star = pair_field(p, &Pair::g_star), mu = pair_field(p, &Pair::mu);
+    const LVec3& n = c.n;
+    const LReal vn = c.v_rel.dot(n);
+    const LVec3 vt = c.v_rel - vn * n;
+    LVec3 s = load_history3(h, 0);
+    s += vt * LReal(ctx.dt);
+    s -= s.dot(n) * n;
+    const LReal fmax = mu * stdx::abs(o.fn);
+    const LReal st = 8.0 * g_star * stdx::sqrt(c.r_eff * c.overlap);
+    LVec3 ft = (-st) * s;
+    const LReal f2 = ft.squared_norm();
+    const LMask sliding = f2 > fmax * fmax;
+    const LVec3 ft_slide = ft * (fmax / stdx::sqrt(f2));
+    s = select(sliding, ft_slide * (-1.0 / st), s);
+    if (damping) {
+      const LReal gamma_t = -2.0 * kSqrt5over6 * pair_field(p, &Pair::beta) * stdx::sqrt(st * c.m_eff);
+      ft -= gamma_t * vt;
+    }
+    ft = select(sliding, ft_slide, ft);
+    const LMask frictionless = fmax <= 0.0;
+    const LVec3 zero{LReal(0.0), LReal(0.0), LReal(0.0)};
+    ft = select(frictionless, zero, ft);
+    s = select(frictionless, zero, s);
+    store_history3(h, 0, s);
+    o.energy += 0.5 * st * s.squared_norm();
+    o.force += ft;
+    const LVec3 nxf = n.cross(ft);
     o.torque_i -= (c.r_i - 0.5 * c.overlap) * nxf;
     o.torque_j -= (c.r_j - 0.5 * c.overlap) * nxf;
   }
