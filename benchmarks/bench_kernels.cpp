@@ -39,15 +39,16 @@ void BM_ContactKernel(benchmark::State& state) {
   SimulationSetup s = drum_setup(d, {});
   kernels::BatchedContactModel<HMCdt> model;
   model.prepare(s.materials, s.interactions);
-  const auto in = random_contacts(n, 1);
-  std::vector<ContactOut> out(n);
+  const auto in = to_blocks(random_contacts(n, 1));
+  std::vector<ContactOutBlock> out(in.size());
   std::vector<Real> hist(n * 3, 0.0);
   const StepContext ctx{5e-6, 0, 0};
   for (auto _ : state) {
-    for (auto& o : out) o = ContactOut{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), 0, 0};
+    std::fill(out.begin(), out.end(), ContactOutBlock{});
     ContactBatch b;
-    b.in = std::span<const ContactIn>(in.data(), n);
-    b.out = std::span<ContactOut>(out.data(), n);
+    b.in = in;
+    b.out = out;
+    b.count = n;
     b.history = hist.data();
     b.history_stride = 3;
     model.compute(b, ctx);

@@ -494,7 +494,7 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
   }
   const std::size_t n_pairs = n;
   for (std::size_t q = 0; q < n_pairs; ++q) {
-    ContactIn& c = sc.in[q];
+    ContactIn c;
     const std::size_t k = static_cast<std::size_t>(sc.slot[q]);
     const std::size_t i = static_cast<std::size_t>(pi[k]), j = static_cast<std::size_t>(pj[k]);
     const Vec3 d = sp.x[i] - sp.x[j];
@@ -515,6 +515,7 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
     c.m_eff = b.mass[bi] * b.mass[bj] / (b.mass[bi] + b.mass[bj]);
     c.pair = sp.material[i] * nm + sp.material[j];
     c.wall = false;
+    sc.in[q / kContactBlock].set(static_cast<int>(q % kContactBlock), c);
     // gathered from this chunk's compact history before the kernel; written back over it after
     if (h) history_into(k, sc.hist.data() + q * h);
   }
@@ -525,7 +526,7 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
       if (touch[k]) touch[k] = 0;
       continue;
     }
-    ContactIn& c = sc.in[n];
+    ContactIn c;
     const std::size_t i = static_cast<std::size_t>(wc[w].sphere);
     const std::size_t bi = static_cast<std::size_t>(sp.body[i]);
     const Real ri = sp.radius[i];
@@ -546,6 +547,7 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
     while (w >= wall_begin[wi + 1]) ++wi;
     c.pair = sp.material[i] * nm + wall_part_mat[wi][static_cast<std::size_t>(g.part)];
     c.wall = true;
+    sc.in[n / kContactBlock].set(static_cast<int>(n % kContactBlock), c);
     sc.slot[n] = static_cast<Index>(k);
     if (h) history_into(k, sc.hist.data() + n * h);
     ++n;
@@ -556,18 +558,12 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
     chunk_hi[chunk_id] = -1;
     return;
   }
-  for (std::size_t q = 0; q < n; ++q) {
-    ContactOut& o = sc.out[q];
-    o.force.setZero();
-    o.torque_i.setZero();
-    o.torque_j.setZero();
-    o.fn = 0;
-    o.fn_elastic = 0;
-    o.energy = 0;
-  }
+  const std::size_t nb = contact_blocks(n);
+  std::fill_n(sc.out.begin(), nb, ContactOutBlock{});
   ContactBatch batch;
-  batch.in = std::span<const ContactIn>(sc.in.data(), n);
-  batch.out = std::span<ContactOut>(sc.out.data(), n);
+  batch.in = std::span<const ContactInBlock>(sc.in.data(), nb);
+  batch.out = std::span<ContactOutBlock>(sc.out.data(), nb);
+  batch.count = n;
   batch.history = h ? sc.hist.data() : nullptr;
   batch.history_stride = H;
   batch.history_offset = 0;
@@ -577,9 +573,10 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
   Index lo = std::numeric_limits<Index>::max(), hi = -1;  // the chunk's lowest and highest sphere (chunk_lo/hi)
   for (std::size_t q = 0; q < n; ++q) {
     const std::size_t k = static_cast<std::size_t>(sc.slot[q]);
-    e += sc.out[q].energy;
+    const ContactOut o = batch.output(q);
+    e += o.energy;
     const Index i = k < np ? pi[k] : wc[k - np].sphere, j = k < np ? pj[k] : Index{-1};
-    co[q] = ContactForce{sc.out[q].force, sc.out[q].torque_i, sc.out[q].torque_j, i, j};
+    co[q] = ContactForce{o.force, o.torque_i, o.torque_j, i, j};
     lo = std::min(lo, j < 0 ? i : std::min(i, j));
     hi = std::max(hi, std::max(i, j));
     oidx[k] = static_cast<std::int32_t>(q);
@@ -961,8 +958,8 @@ Simulation::Simulation(SimulationSetup setup) : p_(std::make_unique<Impl>()) {
   m.thread_cpp.assign(m.scratch.size(), 0);
   m.thread_cpw.assign(m.scratch.size(), 0);
   for (auto& sc : m.scratch) {
-    sc.in.resize(static_cast<std::size_t>(m.chunk));
-    sc.out.resize(static_cast<std::size_t>(m.chunk));
+    sc.in.resize(contact_blocks(static_cast<std::size_t>(m.chunk)));
+    sc.out.resize(contact_blocks(static_cast<std::size_t>(m.chunk)));
     sc.slot.resize(static_cast<std::size_t>(m.chunk));
     sc.hist.resize(static_cast<std::size_t>(m.chunk) * static_cast<std::size_t>(m.H));
   }

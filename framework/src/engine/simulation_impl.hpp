@@ -24,8 +24,8 @@ namespace granum {
 namespace engine_detail {
 
 struct Scratch {
-  std::vector<ContactIn> in;
-  std::vector<ContactOut> out;
+  std::vector<ContactInBlock> in;    // a chunk's touching contacts, in blocks (ContactBatch)
+  std::vector<ContactOutBlock> out;
   std::vector<Real> hist;
   std::vector<Index> slot;
   std::vector<WallContactGeom> geom;  // wall geometry of a chunk's candidates, widened to whole spheres

@@ -72,18 +72,21 @@ struct Result {
 };
 
 template <class Model>
-Result run(const Model& model, const std::vector<ContactIn>& in, std::vector<Real> history, int stride) {
+Result run(const Model& model, const std::vector<ContactIn>& contacts, std::vector<Real> history, int stride) {
+  const std::vector<ContactInBlock> in = to_blocks(contacts);
+  std::vector<ContactOutBlock> out(in.size());
   Result r;
-  r.out.assign(in.size(), ContactOut{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), 0, 0, 0});
   r.history = std::move(history);
   ContactBatch batch;
   batch.in = in;
-  batch.out = r.out;
+  batch.out = out;
+  batch.count = contacts.size();
   batch.history = stride > 0 ? r.history.data() : nullptr;
   batch.history_stride = stride;
   StepContext ctx;
   ctx.dt = 5e-6;
   model.compute(batch, ctx);
+  for (std::size_t k = 0; k < contacts.size(); ++k) r.out.push_back(batch.output(k));
   return r;
 }
 

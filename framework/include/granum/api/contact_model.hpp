@@ -1,6 +1,7 @@
 #pragma once
-// Contact models. The core detects contacts, fills a batch of ContactIn records and calls the model ONCE PER BATCH
-// (about 1–4k contacts); the model never pays a virtual call per contact. Write a law with
+// Contact models. The core detects contacts, fills a batch (blocks of kContactBlock contacts, each field
+// contiguous: ContactInBlock) and calls the model ONCE PER BATCH (about 1–4k contacts); the model never pays a
+// virtual call per contact. Write a law with
 // granum/kernels/batched_contact_model.hpp and the loop inlines and vectorises inside the plugin.
 //
 // Sign conventions (PHYSICS.md §0): n is the unit normal from j to i (for a wall contact, from the wall to the
@@ -46,22 +47,116 @@ struct ContactOut {
                    // its own (0 is allowed for a law without a potential), summed into SimView::elastic_energy
 };
 
+// Contacts travel in blocks of kContactBlock, each field as kContactBlock consecutive values (a structure of arrays
+// per block): a law over SIMD lanes (granum/kernels/lanes.hpp) loads one field of a block's contacts with one
+// instruction, a scalar law reads one contact as a ContactIn with get(lane).
+inline constexpr int kContactBlock = 4;
+
+struct ContactInBlock {
+  static constexpr int W = kContactBlock;
+  Real n[3][W];        // ContactIn::n, component by component
+  Real overlap[W];
+  Real v_rel[3][W];
+  Real omega_i[3][W];
+  Real omega_j[3][W];
+  Real r_i[W], r_j[W], r_eff[W], m_eff[W], arm_i[W], arm_j[W];
+  Real wall[W];        // 1 for a wall contact, else 0
+  Index pair[W];
+
+  ContactIn get(int l) const {
+    ContactIn c;
+    c.n = Vec3(n[0][l], n[1][l], n[2][l]);
+    c.overlap = overlap[l];
+    c.v_rel = Vec3(v_rel[0][l], v_rel[1][l], v_rel[2][l]);
+    c.omega_i = Vec3(omega_i[0][l], omega_i[1][l], omega_i[2][l]);
+    c.omega_j = Vec3(omega_j[0][l], omega_j[1][l], omega_j[2][l]);
+    c.r_i = r_i[l];
+    c.r_j = r_j[l];
+    c.r_eff = r_eff[l];
+    c.m_eff = m_eff[l];
+    c.arm_i = arm_i[l];
+    c.arm_j = arm_j[l];
+    c.pair = pair[l];
+    c.wall = wall[l] != 0;
+    return c;
+  }
+  void set(int l, const ContactIn& c) {
+    for (int d = 0; d < 3; ++d) {
+      n[d][l] = c.n[d];
+      v_rel[d][l] = c.v_rel[d];
+      omega_i[d][l] = c.omega_i[d];
+      omega_j[d][l] = c.omega_j[d];
+    }
+    overlap[l] = c.overlap;
+    r_i[l] = c.r_i;
+    r_j[l] = c.r_j;
+    r_eff[l] = c.r_eff;
+    m_eff[l] = c.m_eff;
+    arm_i[l] = c.arm_i;
+    arm_j[l] = c.arm_j;
+    pair[l] = c.pair;
+    wall[l] = c.wall ? 1 : 0;
+  }
+};
+
+struct ContactOutBlock {
+  static constexpr int W = kContactBlock;
+  Real force[3][W];
+  Real torque_i[3][W];
+  Real torque_j[3][W];
+  Real fn[W], fn_elastic[W], energy[W];
+
+  ContactOut get(int l) const {
+    return ContactOut{Vec3(force[0][l], force[1][l], force[2][l]), Vec3(torque_i[0][l], torque_i[1][l], torque_i[2][l]),
+                      Vec3(torque_j[0][l], torque_j[1][l], torque_j[2][l]), fn[l], fn_elastic[l], energy[l]};
+  }
+  void set(int l, const ContactOut& o) {
+    for (int d = 0; d < 3; ++d) {
+      force[d][l] = o.force[d];
+      torque_i[d][l] = o.torque_i[d];
+      torque_j[d][l] = o.torque_j[d];
+    }
+    fn[l] = o.fn;
+    fn_elastic[l] = o.fn_elastic;
+    energy[l] = o.energy;
+  }
+};
+
+// Blocks that hold n contacts.
+constexpr std::size_t contact_blocks(std::size_t n) { return (n + kContactBlock - 1) / kContactBlock; }
+
 struct StepContext {
   Real dt = 0;
   Real time = 0;
   long long step = 0;
 };
 
-// Spans over contacts [0, size). history has history_stride doubles per contact; a slot sees its own doubles at
-// history + k*history_stride + history_offset (the composite sets the offset).
+// Contacts [0, count): contact k is lane k % kContactBlock of block k / kContactBlock (in and out have
+// contact_blocks(count) blocks). Lanes of the last block past count hold finite leftovers: a lane law computes and
+// stores them, and nothing reads them. history has history_stride doubles per contact; a slot sees its own doubles
+// at history + k*history_stride + history_offset (the composite sets the offset).
 struct ContactBatch {
-  std::span<const ContactIn> in;
-  std::span<ContactOut> out;
+  std::span<const ContactInBlock> in;
+  std::span<ContactOutBlock> out;
+  std::size_t count = 0;
   Real* history = nullptr;
   int history_stride = 0;
   int history_offset = 0;
-  std::size_t size() const { return in.size(); }
+  std::size_t size() const { return count; }
+  ContactIn input(std::size_t k) const { return in[k / kContactBlock].get(static_cast<int>(k % kContactBlock)); }
+  ContactOut output(std::size_t k) const { return out[k / kContactBlock].get(static_cast<int>(k % kContactBlock)); }
+  void set_output(std::size_t k, const ContactOut& o) const {
+    out[k / kContactBlock].set(static_cast<int>(k % kContactBlock), o);
+  }
 };
+
+// Contacts packed into blocks (tests, benchmarks, tools that build a batch from ContactIn records).
+inline std::vector<ContactInBlock> to_blocks(std::span<const ContactIn> contacts) {
+  std::vector<ContactInBlock> b(contact_blocks(contacts.size()));
+  for (std::size_t k = 0; k < contacts.size(); ++k)
+    b[k / kContactBlock].set(static_cast<int>(k % kContactBlock), contacts[k]);
+  return b;
+}
 
 struct ContactModelInfo {
   ContactSlot slot = ContactSlot::full;

@@ -119,23 +119,21 @@ class BatchedContactModel final : public ContactModel {
   // the loop's vector registers (none survive a call in the x86-64 ABI).
   [[gnu::flatten]] void compute(ContactBatch& batch, const StepContext& ctx) const override {
     const std::size_t n = batch.size();
-    const ContactIn* in = batch.in.data();
-    ContactOut* out = batch.out.data();
     const typename Law::Pair* table = table_.data();
     const std::size_t stride = static_cast<std::size_t>(batch.history_stride);
     Real* h = batch.history ? batch.history + batch.history_offset : nullptr;
     if constexpr (kForm == LoopForm::automatic && LaneLaw<Law>) {
-      compute_lanes(in, out, table, h, stride, n, ctx);
+      compute_lanes(batch, table, h, stride, ctx);
       return;
     }
     for (std::size_t k = 0; k < n; ++k) {
       // Local copies: the laws' stores into o cannot alias c, so c's fields stay in registers across the composed
-      // laws (through the arrays, every store to out[k] forced the next law to reload in[k] and recompute what
-      // depends on it, e.g. sqrt(R* delta) in both the normal and the tangential law).
-      const ContactIn c = in[k];
-      ContactOut o = out[k];
+      // laws (through the arrays, every store to the output forced the next law to reload the input and recompute
+      // what depends on it, e.g. sqrt(R* delta) in both the normal and the tangential law).
+      const ContactIn c = batch.input(k);
+      ContactOut o = batch.output(k);
       law_.eval(c, o, h ? h + k * stride : nullptr, table[c.pair], ctx);
-      out[k] = o;
+      batch.set_output(k, o);
     }
   }
 
@@ -144,27 +142,28 @@ class BatchedContactModel final : public ContactModel {
   const typename Law::Pair& pair(Index a, Index b) const { return table_[static_cast<std::size_t>(a * n_ + b)]; }
 
  private:
-  // Blocks of kLanes contacts. The last block is padded with copies of its last contact (computed, not stored;
-  // their history goes to a scratch row), so every contact takes the same code path whatever the batch size.
-  [[gnu::flatten]] void compute_lanes(const ContactIn* in, ContactOut* out, const typename Law::Pair* table, Real* h,
-                                      std::size_t stride, std::size_t n, const StepContext& ctx) const {
+  // Block by block. The last block's lanes past the batch's count are computed on their leftover inputs (with the
+  // material pair and history of the batch's last contact, so every read stays in bounds) and never read.
+  [[gnu::flatten]] void compute_lanes(ContactBatch& batch, const typename Law::Pair* table, Real* h,
+                                      std::size_t stride, const StepContext& ctx) const {
     Real scratch[kLanes][Law::kHistory > 0 ? Law::kHistory : 1] = {};
-    for (std::size_t k0 = 0; k0 < n; k0 += kLanes) {
+    const std::size_t n = batch.size();
+    for (std::size_t b = 0, k0 = 0; k0 < n; ++b, k0 += kLanes) {
       const std::size_t count = std::min<std::size_t>(kLanes, n - k0);
-      std::array<std::size_t, kLanes> idx;
+      const ContactInBlock& in = batch.in[b];
       const typename Law::Pair* p[kLanes];
       Real* hl[kLanes];
       for (std::size_t l = 0; l < kLanes; ++l) {
-        idx[l] = k0 + std::min(l, count - 1);
-        p[l] = &table[in[idx[l]].pair];
+        const std::size_t lv = std::min(l, count - 1);  // a lane with a contact: itself; past the count: the last
+        p[l] = &table[in.pair[lv]];
         hl[l] = scratch[l];
-        if (h && l < count) hl[l] = h + idx[l] * stride;
-        else if (h) std::copy_n(h + idx[l] * stride, Law::kHistory, scratch[l]);
+        if (h && l < count) hl[l] = h + (k0 + l) * stride;
+        else if (h) std::copy_n(h + (k0 + lv) * stride, Law::kHistory, scratch[l]);
       }
-      const ContactLanes c = load_lanes(in, idx);
-      OutLanes o = load_lanes(out, idx);
+      const ContactLanes c = load_lanes(in);
+      OutLanes o = load_lanes(batch.out[b]);
       law_.eval_lanes(c, o, hl, p, ctx);
-      store_lanes(o, out + k0, count);
+      store_lanes(o, batch.out[b]);
     }
   }
 

@@ -14,11 +14,10 @@
 // eval(), it gives the same bits (IEEE square root, division and products are exactly rounded, packed or not);
 // tests/unit/engine/test_kernel_lanes.cpp checks that against eval(). With FMA contraction (-march=native) the
 // compiler may fuse differently in the two forms, so they agree to rounding only — each form is still
-// deterministic, and BatchedContactModel runs every contact through the same form (the last partial block is padded).
+// deterministic, and BatchedContactModel runs every contact through the same form (a partial last block too).
 //
 // std::experimental::simd (libstdc++, Parallelism TS 2) maps the lanes onto the target's vectors: 2 x 2 doubles
 // with the x86-64 baseline's SSE2, one AVX2 register, or half an AVX-512 one with -march=native.
-#include <array>
 #include <cstddef>
 #include <experimental/simd>
 
@@ -28,7 +27,7 @@ namespace granum::kernels {
 
 namespace stdx = std::experimental;
 
-inline constexpr int kLanes = 4;
+inline constexpr int kLanes = kContactBlock;  // one block of a ContactBatch
 using LReal = stdx::fixed_size_simd<Real, kLanes>;
 using LMask = LReal::mask_type;
 
@@ -103,49 +102,44 @@ struct OutLanes {
   LReal fn, fn_elastic, energy;
 };
 
-// Lane l holds contact idx[l].
-inline ContactLanes load_lanes(const ContactIn* in, const std::array<std::size_t, kLanes>& idx) {
-  const auto at = [&](int l) -> const ContactIn& { return in[idx[static_cast<std::size_t>(l)]]; };
+// A block of the batch into lanes and back: one (unaligned) vector load or store per field.
+inline LReal load(const Real (&a)[kLanes]) { return LReal(a, stdx::element_aligned); }
+inline LVec3 load(const Real (&a)[3][kLanes]) { return {load(a[0]), load(a[1]), load(a[2])}; }
+inline void store(const LReal& v, Real (&a)[kLanes]) { v.copy_to(a, stdx::element_aligned); }
+inline void store(const LVec3& v, Real (&a)[3][kLanes]) {
+  store(v.x, a[0]);
+  store(v.y, a[1]);
+  store(v.z, a[2]);
+}
+
+inline ContactLanes load_lanes(const ContactInBlock& b) {
   ContactLanes c;
-  c.n = gather3([&](int l) { return at(l).n; });
-  c.overlap = gather([&](int l) { return at(l).overlap; });
-  c.v_rel = gather3([&](int l) { return at(l).v_rel; });
-  c.omega_i = gather3([&](int l) { return at(l).omega_i; });
-  c.omega_j = gather3([&](int l) { return at(l).omega_j; });
-  c.r_i = gather([&](int l) { return at(l).r_i; });
-  c.r_j = gather([&](int l) { return at(l).r_j; });
-  c.r_eff = gather([&](int l) { return at(l).r_eff; });
-  c.m_eff = gather([&](int l) { return at(l).m_eff; });
-  c.arm_i = gather([&](int l) { return at(l).arm_i; });
-  c.arm_j = gather([&](int l) { return at(l).arm_j; });
-  c.wall = gather([&](int l) { return at(l).wall ? Real(1) : Real(0); }) != Real(0);
+  c.n = load(b.n);
+  c.overlap = load(b.overlap);
+  c.v_rel = load(b.v_rel);
+  c.omega_i = load(b.omega_i);
+  c.omega_j = load(b.omega_j);
+  c.r_i = load(b.r_i);
+  c.r_j = load(b.r_j);
+  c.r_eff = load(b.r_eff);
+  c.m_eff = load(b.m_eff);
+  c.arm_i = load(b.arm_i);
+  c.arm_j = load(b.arm_j);
+  c.wall = load(b.wall) != Real(0);
   return c;
 }
 
-inline OutLanes load_lanes(const ContactOut* out, const std::array<std::size_t, kLanes>& idx) {
-  const auto at = [&](int l) -> const ContactOut& { return out[idx[static_cast<std::size_t>(l)]]; };
-  OutLanes o;
-  o.force = gather3([&](int l) { return at(l).force; });
-  o.torque_i = gather3([&](int l) { return at(l).torque_i; });
-  o.torque_j = gather3([&](int l) { return at(l).torque_j; });
-  o.fn = gather([&](int l) { return at(l).fn; });
-  o.fn_elastic = gather([&](int l) { return at(l).fn_elastic; });
-  o.energy = gather([&](int l) { return at(l).energy; });
-  return o;
+inline OutLanes load_lanes(const ContactOutBlock& b) {
+  return OutLanes{load(b.force), load(b.torque_i), load(b.torque_j), load(b.fn), load(b.fn_elastic), load(b.energy)};
 }
 
-// Writes lanes [0, count) to out[0, count).
-inline void store_lanes(const OutLanes& o, ContactOut* out, std::size_t count) {
-  const auto put = [](Vec3& v, const LVec3& lv, std::size_t l) { v = Vec3(lv.x[l], lv.y[l], lv.z[l]); };
-  for (std::size_t l = 0; l < count; ++l) {
-    ContactOut& r = out[l];
-    put(r.force, o.force, l);
-    put(r.torque_i, o.torque_i, l);
-    put(r.torque_j, o.torque_j, l);
-    r.fn = o.fn[l];
-    r.fn_elastic = o.fn_elastic[l];
-    r.energy = o.energy[l];
-  }
+inline void store_lanes(const OutLanes& o, ContactOutBlock& b) {
+  store(o.force, b.force);
+  store(o.torque_i, b.torque_i);
+  store(o.torque_j, b.torque_j);
+  store(o.fn, b.fn);
+  store(o.fn_elastic, b.fn_elastic);
+  store(o.energy, b.energy);
 }
 
 }  // namespace granum::kernels
