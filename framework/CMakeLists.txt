@@ -60,6 +60,11 @@ target_link_libraries(granum PUBLIC Eigen3::Eigen fmt::fmt spdlog::spdlog tomlpl
 if(OpenMP_CXX_FOUND)
   target_link_libraries(granum PUBLIC OpenMP::OpenMP_CXX)
 endif()
+if(GRANUM_NATIVE)
+  # An out-of-tree plugin must see the same Eigen alignment (EIGEN_MAX_ALIGN_BYTES, part of the ABI tag: 64 with
+  # AVX-512, 16 without) and the same contact-block layout: without this the loader refuses it, rightly.
+  target_compile_options(granum INTERFACE $<INSTALL_INTERFACE:-march=native>)
+endif()
 if(GRANUM_MPI_FOUND)
   target_link_libraries(granum PRIVATE MPI::MPI_CXX)
 endif()
