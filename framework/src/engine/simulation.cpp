@@ -8,7 +8,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <type_traits>
 #include <utility>
 #include <random>
 #include <unordered_map>
@@ -559,7 +561,9 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
     return;
   }
   const std::size_t nb = contact_blocks(n);
-  std::fill_n(sc.out.begin(), nb, ContactOutBlock{});
+  // one memset for all blocks: fill_n copied a zero block per block with `rep movsq` (8 % of this function)
+  static_assert(std::is_trivially_copyable_v<ContactOutBlock>);
+  std::memset(static_cast<void*>(sc.out.data()), 0, nb * sizeof(ContactOutBlock));
   ContactBatch batch;
   batch.in = std::span<const ContactInBlock>(sc.in.data(), nb);
   batch.out = std::span<ContactOutBlock>(sc.out.data(), nb);
@@ -573,10 +577,20 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
   Index lo = std::numeric_limits<Index>::max(), hi = -1;  // the chunk's lowest and highest sphere (chunk_lo/hi)
   for (std::size_t q = 0; q < n; ++q) {
     const std::size_t k = static_cast<std::size_t>(sc.slot[q]);
-    const ContactOut o = batch.output(q);
-    e += o.energy;
+    // straight from the block's arrays: a ContactOut in between went through the stack and stalled the loads
+    // that read it back (9 % of this function)
+    const ContactOutBlock& ob = sc.out[q / kContactBlock];
+    const std::size_t l = q % kContactBlock;
+    e += ob.energy[l];
     const Index i = k < np ? pi[k] : wc[k - np].sphere, j = k < np ? pj[k] : Index{-1};
-    co[q] = ContactForce{o.force, o.torque_i, o.torque_j, i, j};
+    ContactForce& f = co[q];
+    for (int d = 0; d < 3; ++d) {
+      f.f[d] = ob.force[d][l];
+      f.ti[d] = ob.torque_i[d][l];
+      f.tj[d] = ob.torque_j[d][l];
+    }
+    f.i = i;
+    f.j = j;
     lo = std::min(lo, j < 0 ? i : std::min(i, j));
     hi = std::max(hi, std::max(i, j));
     oidx[k] = static_cast<std::int32_t>(q);
