@@ -52,6 +52,12 @@ struct ContactOut {
 // instruction, a scalar law reads one contact as a ContactIn with get(lane).
 inline constexpr int kContactBlock = 4;
 
+// Component d of lane l of a block's 3-vector field is a[d][l].
+inline Vec3 lane_vec3(const Real (&a)[3][kContactBlock], int l) { return Vec3(a[0][l], a[1][l], a[2][l]); }
+inline void set_lane_vec3(Real (&a)[3][kContactBlock], int l, const Vec3& v) {
+  for (int d = 0; d < 3; ++d) a[d][l] = v[d];
+}
+
 struct ContactInBlock {
   static constexpr int W = kContactBlock;
   Real n[3][W];        // ContactIn::n, component by component
@@ -65,11 +71,11 @@ struct ContactInBlock {
 
   ContactIn get(int l) const {
     ContactIn c;
-    c.n = Vec3(n[0][l], n[1][l], n[2][l]);
+    c.n = lane_vec3(n, l);
     c.overlap = overlap[l];
-    c.v_rel = Vec3(v_rel[0][l], v_rel[1][l], v_rel[2][l]);
-    c.omega_i = Vec3(omega_i[0][l], omega_i[1][l], omega_i[2][l]);
-    c.omega_j = Vec3(omega_j[0][l], omega_j[1][l], omega_j[2][l]);
+    c.v_rel = lane_vec3(v_rel, l);
+    c.omega_i = lane_vec3(omega_i, l);
+    c.omega_j = lane_vec3(omega_j, l);
     c.r_i = r_i[l];
     c.r_j = r_j[l];
     c.r_eff = r_eff[l];
@@ -81,12 +87,10 @@ struct ContactInBlock {
     return c;
   }
   void set(int l, const ContactIn& c) {
-    for (int d = 0; d < 3; ++d) {
-      n[d][l] = c.n[d];
-      v_rel[d][l] = c.v_rel[d];
-      omega_i[d][l] = c.omega_i[d];
-      omega_j[d][l] = c.omega_j[d];
-    }
+    set_lane_vec3(n, l, c.n);
+    set_lane_vec3(v_rel, l, c.v_rel);
+    set_lane_vec3(omega_i, l, c.omega_i);
+    set_lane_vec3(omega_j, l, c.omega_j);
     overlap[l] = c.overlap;
     r_i[l] = c.r_i;
     r_j[l] = c.r_j;
@@ -107,15 +111,12 @@ struct ContactOutBlock {
   Real fn[W], fn_elastic[W], energy[W];
 
   ContactOut get(int l) const {
-    return ContactOut{Vec3(force[0][l], force[1][l], force[2][l]), Vec3(torque_i[0][l], torque_i[1][l], torque_i[2][l]),
-                      Vec3(torque_j[0][l], torque_j[1][l], torque_j[2][l]), fn[l], fn_elastic[l], energy[l]};
+    return ContactOut{lane_vec3(force, l), lane_vec3(torque_i, l), lane_vec3(torque_j, l), fn[l], fn_elastic[l], energy[l]};
   }
   void set(int l, const ContactOut& o) {
-    for (int d = 0; d < 3; ++d) {
-      force[d][l] = o.force[d];
-      torque_i[d][l] = o.torque_i[d];
-      torque_j[d][l] = o.torque_j[d];
-    }
+    set_lane_vec3(force, l, o.force);
+    set_lane_vec3(torque_i, l, o.torque_i);
+    set_lane_vec3(torque_j, l, o.torque_j);
     fn[l] = o.fn;
     fn_elastic[l] = o.fn_elastic;
     energy[l] = o.energy;
