@@ -11,6 +11,8 @@
 //   Pair mix(const MaterialTable&, const InteractionTable&, Index a, Index b) const;
 //   void eval(const ContactIn&, ContactOut&, Real* history, const Pair&, const StepContext&) const;
 // eval ADDS to out.force/torque_i/torque_j; a normal law also sets out.fn and out.fn_elastic.
+// Optionally also eval_lanes(), the same law over kLanes contacts at once (lanes.hpp); compute() then runs block by
+// block on SIMD lanes.
 //
 // Compose<Normal, Tangential, Rolling> fuses three laws into one (compile-time composition, one pass, history
 // concatenated normal|tangential|rolling). Presets such as hertz_mindlin are BatchedContactModel<Compose<...>>.
