@@ -63,11 +63,6 @@ template <class F>
 LReal gather(F&& f) {
   return LReal([&](auto l) { return f(static_cast<int>(l)); });
 }
-template <class F>
-LVec3 gather3(F&& f) {
-  return {gather([&](int l) { return f(l).x(); }), gather([&](int l) { return f(l).y(); }),
-          gather([&](int l) { return f(l).z(); })};
-}
 
 // A mixed pair parameter of each lane's contact.
 template <class P>
