@@ -93,12 +93,12 @@ int main(int argc, char** argv) {
       long samples = 0;
       const auto t0 = std::chrono::steady_clock::now();
       const long sample_every = std::max<long>(1, steps / 20);
-      for (long k = 0; k < steps; ++k) {
-        sim.step();
-        if (k % sample_every == 0) {
-          contacts += static_cast<double>(sim.n_contacts() + sim.n_wall_contacts());
-          ++samples;
-        }
+      // in runs of sample_every steps: steps() takes each in one parallel region, as granum run does between its
+      // observers (one step per call would time a region per step)
+      for (long k = 0; k < steps; k += sample_every) {
+        sim.steps(std::min(sample_every, steps - k));
+        contacts += static_cast<double>(sim.n_contacts() + sim.n_wall_contacts());
+        ++samples;
       }
       const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const std::size_t ns = sim.state().spheres.size();

@@ -758,9 +758,9 @@ void Simulation::Impl::forces_in_region(const StepContext& ctx) {
 #pragma omp for schedule(dynamic)
     for (std::size_t c = 0; c < n_chunks; ++c) process_chunk(c, sc, ctx, chunk_energy[c]);
   }
-  // in chunk order, so the sum does not depend on which thread took which chunk
-#pragma omp single nowait
-  {
+  // in chunk order, so the sum does not depend on which thread took which chunk; on the master thread, which
+  // writes every flag of the rebuild check between steps (advance): one thread, one program order, no race
+  if (thread_id() == 0) {
     elastic_energy = 0;
     for (Real e : chunk_energy) elastic_energy += e;
     if (fast) {
@@ -832,37 +832,59 @@ void Simulation::Impl::compute_forces(Real t_force) {
   end_region();
 }
 
-void Simulation::Impl::advance(Real t_force) {
-  for (auto& w : s.walls) w->set_time(t_force);
-  const StepContext ctx{dt, t_force, step};
+void Simulation::Impl::advance(long long n_steps) {
+  // One parallel region for the n steps: a region's start wakes the other threads and its end waits for them,
+  // which cost as much as a barrier each (sleeping threads, OMP_WAIT_POLICY=passive); per step only the two
+  // barriers the data need remain: the sphere positions before the contacts, the contact outputs before the sums.
+  // Everything serial between two steps (clock, wall poses, the rebuild check's flags) is done by the master
+  // thread, in its program order, where no other thread reads it (between its sums and the next positions'
+  // barrier); each thread keeps its own copy of the clock, advanced by the same additions, for the step context.
   BodyArrays& b = st.bodies;
   const Integrator& integ = *s.integrator;
   begin_region();
   // Second order: bodies drift before the force, whose rebuild check uses the displacement measured right there.
   // First order: they drift after it; the displacement measured then serves the next step's check.
-  const bool measure_before = second_order && can_measure();
+  const bool measure_first = second_order && can_measure();
+  const long long step0 = step;
   pending_disp = second_order;
-  pending_disp_valid = measure_before;
+  pending_disp_valid = measure_first;
+  for (auto& w : s.walls) w->set_time(second_order ? time + dt : time);
 #pragma omp parallel num_threads(team())
   {
     const std::size_t t = static_cast<std::size_t>(thread_id());
-    {
-      const auto [b0, b1] = body_range();
-      integ.pre_force(b, dt, b0, b1);
-      if (second_order) {
-        thread_m2[t] = update_sphere_range(b0, b1, measure_before);
-        // every thread's displacement is in thread_m2 after this barrier; forces_in_region combines them
+    Real clock = time;
+    for (long long k = 0; k < n_steps; ++k) {
+      const Real t_force = second_order ? clock + dt : clock;
+      const StepContext ctx{dt, t_force, step0 + k};
+      if (k > 0 && t == 0) {
+        for (auto& w : s.walls) w->set_time(t_force);
+        // after a step the lists are current (can_measure()): this step's displacement is in thread_m2 (first
+        // order: measured after the last drift; second order: measured below)
+        pending_disp = true;
+        pending_disp_valid = true;
+      }
+      {
+        const auto [b0, b1] = body_range();
+        integ.pre_force(b, dt, b0, b1);
+        if (second_order) thread_m2[t] = update_sphere_range(b0, b1, k > 0 || measure_first);
+      }
+      // every thread's positions and displacement are in place after this barrier; forces_in_region combines them
+      if (second_order || k > 0) {
 #pragma omp barrier
       }
-    }
-    forces_in_region(ctx);
-    if (!region_error) {
+      forces_in_region(ctx);
+      if (region_error) break;  // set before a barrier that every thread passed: all leave at the same step
       // the split may be new: a rebuild in the force pass re-balances it (every thread passed a barrier since)
       const auto [b0, b1] = body_range();
       reduce_bodies(b0, b1, thread_cpp[t], thread_cpw[t]);
       integ.post_force(b, dt, b0, b1);
       // first order: the drift was in post_force; can_measure() is true here (the force pass has rebuilt if needed)
       if (!second_order) thread_m2[t] = update_sphere_range(b0, b1, true);
+      clock += dt;
+      if (t == 0) {
+        time = clock;
+        ++step;
+      }
     }
   }
   end_region();
@@ -1063,24 +1085,44 @@ bool Simulation::is_free(Index shape, const Vec3& x, const Quat& q) const {
   return true;
 }
 
-void Simulation::step() {
-  Impl& m = *p_;
-  for (auto& ins : m.s.inserters)
-    if (ins->active(m.time)) ins->insert(*this, m.rng, m.time);
-  if (m.second_order && !m.forces_valid) {
-    m.update_spheres();
-    m.compute_forces(m.time);
+long long Simulation::Impl::quiet_steps(long long n) const {
+  // The first step may follow anything; from the second on, none may need something serial before it (an active
+  // inserter), and the health check may follow the last one only.
+  long long q = 1;
+  Real t = time;
+  while (q < n) {
+    if (s.checks.every > 0 && (step + q) % s.checks.every == 0) break;  // checked after step q: the run ends there
+    t += dt;  // the time at the start of step q + 1, added up as the steps add it
+    bool inserting = false;
+    for (const auto& ins : s.inserters) inserting = inserting || ins->active(t);
+    if (inserting) break;
+    ++q;
   }
-  m.advance(m.second_order ? m.time + m.dt : m.time);
-  m.time += m.dt;
-  ++m.step;
-  for (auto& w : m.s.walls) w->set_time(m.time);
-  m.forces_valid = m.second_order;
-  m.maybe_check(false);
+  return q;
 }
 
+void Simulation::Impl::take_steps(Simulation& self, long long n) {
+  for (auto& ins : s.inserters)
+    if (ins->active(time)) ins->insert(self, rng, time);
+  if (second_order && !forces_valid) {
+    update_spheres();
+    compute_forces(time);
+  }
+  advance(n);
+  for (auto& w : s.walls) w->set_time(time);
+  forces_valid = second_order;
+  maybe_check(false);
+}
+
+void Simulation::step() { steps(1); }
+
 void Simulation::steps(long long n) {
-  for (long long k = 0; k < n; ++k) step();
+  Impl& m = *p_;
+  while (n > 0) {
+    const long long q = m.quiet_steps(n);
+    m.take_steps(*this, q);
+    n -= q;
+  }
 }
 
 void Simulation::rebuild_neighbours() {
@@ -1112,8 +1154,23 @@ void Simulation::insert_initial() {
   }
   const long long check = std::max<long long>(1, static_cast<long long>(1e-3 / m.dt));
   for (;;) {
-    step();
-    if (++m.settle_k % check == 0) {
+    // up to the next energy check, checkpoint or the time limit, whichever comes first (steps() runs them in one
+    // parallel region where nothing else is due)
+    long long q = check - m.settle_k % check;
+    if (m.checkpoint_every > 0 && m.s.checkpoint) q = std::min(q, m.checkpoint_every - m.step % m.checkpoint_every);
+    {
+      Real t = m.time;
+      long long j = 0;
+      while (j < q) {
+        t += m.dt;
+        ++j;
+        if (t >= m.settle_t_end) break;
+      }
+      q = j;
+    }
+    steps(q);
+    m.settle_k += q;
+    if (m.settle_k % check == 0) {
       const Energies e = energies();
       if (e.total() / static_cast<Real>(m.st.bodies.size()) < m.settle_e) break;
     }
@@ -1149,7 +1206,14 @@ void Simulation::run() {
   auto last = t0;
   const long long start_step = m.step;
   for (long long k = m.step - m.run_start_step; k < n_steps; ++k) {
-    step();
+    // up to the next observer step, checkpoint or progress report (every 64 steps), in one call: steps() runs them
+    // in one parallel region where nothing else is due; k is the last of them
+    long long n = std::min(n_steps - k, 64 - (k & 63));
+    for (long long e : every)
+      if (e > 0) n = std::min(n, e - m.step % e);
+    if (m.checkpoint_every > 0 && m.s.checkpoint) n = std::min(n, m.checkpoint_every - m.step % m.checkpoint_every);
+    steps(n);
+    k += n - 1;
     for (std::size_t q = 0; q < m.s.observers.size(); ++q)
       if (every[q] > 0 && m.step % every[q] == 0) m.s.observers[q]->on_step(view());
     if (k + 1 < n_steps) m.maybe_checkpoint(*this);

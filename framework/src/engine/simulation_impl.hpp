@@ -157,7 +157,7 @@ struct Simulation::Impl {
     return m;
   }
   std::vector<long long> thread_cpp, thread_cpw;
-  // Shared decisions of a parallel region (written in a `single`, read by every thread after its barrier).
+  // Shared decisions of a parallel region (written on the master thread, read by every thread after a barrier).
   bool rebuild_now = false;
   bool pending_disp = false, pending_disp_valid = false;  // thread_m2 holds this step's displacement, to combine
   std::exception_ptr region_error;  // an exception thrown in a `single` (cannot leave the region): rethrown after it
@@ -217,8 +217,15 @@ struct Simulation::Impl {
   // the threads' contact counts.
   void begin_region();
   void end_region();
-  // One time step: integration, sphere update, rebuild check, forces, reduction, integration, in ONE parallel region.
-  void advance(Real t_force);
+  // n time steps (integration, sphere update, rebuild check, forces, reduction, integration) in ONE parallel
+  // region, the clock advanced; nothing serial runs between them (quiet_steps says how many may).
+  void advance(long long n_steps);
+  // How many of the next n steps (>= 1) may run in one advance(): no inserter active before one of them but the
+  // first, no health check due after one of them but the last.
+  long long quiet_steps(long long n) const;
+  // n steps as Simulation::step() defines one: inserters, the first force pass if needed, advance(n), wall poses,
+  // health check.
+  void take_steps(Simulation& self, long long n);
   // The force pass on its own (before the first second-order step; after a restore), in its own region.
   void compute_forces(Real t_force);
   // Called by every thread of a region: rebuild check (and rebuild), wall geometry, contacts, elastic energy. On an

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <functional>
 
 #include "engine_test_helpers.hpp"
 #include "granum/engine/composite_contact_model.hpp"
@@ -23,6 +24,9 @@ struct DrumCase {
   int chunk = 2048;
   int reorder_every = 0;
   Real D = 0.04, L = 0.012;
+  bool euler = false;             // first-order integrator (default: velocity Verlet)
+  long long check_every = 1000;   // health check interval, steps
+  std::function<std::unique_ptr<Inserter>()> make_inserter;  // none when empty
 };
 
 std::unique_ptr<Simulation> drum_sim(const DrumCase& c) {
@@ -41,6 +45,9 @@ std::unique_ptr<Simulation> drum_sim(const DrumCase& c) {
   s.contact_chunk = c.chunk;
   s.reorder_every = c.reorder_every;
   s.reorder_min_spheres = 0;  // renumber this small system too
+  if (c.euler) s.integrator = own<Integrator>(std::make_unique<EulerIntegrator>());
+  s.checks.every = c.check_every;
+  if (c.make_inserter) s.inserters.push_back(own<Inserter>(c.make_inserter()));
   DrumConfig d;
   d.inner_diameter = c.D;
   d.inner_length = c.L;
@@ -127,6 +134,76 @@ TEST_CASE("drum: results are bitwise identical with 1 and 2 threads", "[engine][
   CHECK(bitwise_equal(a->state().bodies.x, b->state().bodies.x));
   CHECK(bitwise_equal(a->state().bodies.v, b->state().bodies.v));
   CHECK(bitwise_equal(a->state().bodies.L, b->state().bodies.L));
+}
+
+namespace {
+
+// Drops one sphere near the top of the drum at every step of [t0, t1) (rain): while it is active, steps() must
+// give control back before each step.
+class TestRain : public Inserter {
+ public:
+  explicit TestRain(Real x) : x_(x) {}
+  void set_window(Real t0, Real t1) {
+    t0_ = t0;
+    t1_ = t1;
+  }
+  void insert(InsertionTarget& target, std::mt19937_64&, Real time) override {
+    if (!active(time)) return;
+    const Vec3 p(x_ + 1e-3 * static_cast<Real>(n_ % 5), 6e-3, 1e-2);
+    if (target.is_free(0, p, Quat::Identity())) target.add_body(0, p, Quat::Identity(), Vec3::Zero());
+    ++n_;
+  }
+  bool active(Real time) const override { return time >= t0_ && time < t1_; }
+
+ private:
+  Real t0_ = 0, t1_ = 0, x_;
+  int n_ = 0;
+};
+
+}  // namespace
+
+TEST_CASE("many steps in one parallel region equal as many single steps, bit for bit", "[engine][verification]") {
+  // Reference: steps(n) runs the steps between two serial events (an active inserter, a health check) in one
+  // parallel region, with the clock, the wall poses and the rebuild check's state kept by the master thread; the
+  // arithmetic is the same as one step per call, so the trajectories must agree bit for bit. Both integrator
+  // orders (the first-order one measures the displacement after the drift: carried from step to step inside the
+  // region), health checks every 37 steps, a rain inserter active for part of the run, 2 threads, small chunks.
+  DrumCase c;
+  c.D = 0.06;
+  c.L = 0.016;
+  c.start = 0.02;
+  c.chunk = 64;
+  c.threads = 2;
+  c.check_every = 37;
+  c.euler = GENERATE(false, true);
+  INFO("integrator " << (c.euler ? "Euler" : "velocity Verlet"));
+  TestRain* rain = nullptr;
+  c.make_inserter = [&rain]() -> std::unique_ptr<Inserter> {
+    auto r = std::make_unique<TestRain>(-1e-2);
+    rain = r.get();
+    return r;
+  };
+  auto a = drum_sim(c);
+  TestRain* rain_a = rain;
+  auto b = drum_sim(c);
+  TestRain* rain_b = rain;
+  // raining from step 200 to step 260 (the window in time: active() is asked about times)
+  rain_a->set_window(199.5 * a->dt(), 259.5 * a->dt());
+  rain_b->set_window(199.5 * a->dt(), 259.5 * a->dt());
+  REQUIRE(a->state().bodies.size() > 100);
+  const std::size_t n0 = a->state().bodies.size();
+  for (int k = 0; k < 1200; ++k) a->step();
+  for (long long n : {1, 7, 64, 300, 500, 328}) b->steps(n);
+  REQUIRE(a->step_count() == b->step_count());
+  INFO("bodies " << n0 << " -> " << a->state().bodies.size() << ", rebuilds " << a->n_rebuilds());
+  CHECK(a->state().bodies.size() > n0);  // the rain ran
+  CHECK(a->n_rebuilds() > 5);
+  CHECK(a->n_contacts() > 50);
+  CHECK(a->time() == b->time());
+  CHECK(bitwise_equal(a->state().bodies.x, b->state().bodies.x));
+  CHECK(bitwise_equal(a->state().bodies.v, b->state().bodies.v));
+  CHECK(bitwise_equal(a->state().bodies.L, b->state().bodies.L));
+  CHECK(a->energies().elastic == b->energies().elastic);
 }
 
 TEST_CASE("contact history survives neighbour rebuilds", "[engine][verification]") {
