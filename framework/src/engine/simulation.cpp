@@ -613,6 +613,7 @@ void Simulation::Impl::begin_region() {
   std::fill(thread_m2.begin(), thread_m2.end(), 0.0);
   std::fill(thread_cpp.begin(), thread_cpp.end(), 0);
   std::fill(thread_cpw.begin(), thread_cpw.end(), 0);
+  std::fill(body_seconds.begin(), body_seconds.end(), 0.0);
 }
 
 void Simulation::Impl::end_region() {
@@ -673,6 +674,32 @@ void Simulation::Impl::assign_chunks(int team_threads) {
   }
   if (chunk_queue.size() < nt) chunk_queue = std::vector<ChunkQueue>(nt);
   for (std::size_t t = 0; t < nt; ++t) chunk_queue[t].front_back.store(0, std::memory_order_relaxed);
+}
+
+void Simulation::Impl::balance_bodies() {
+  // The threads' body work (sums, kick, drift, sphere update: ~30 % of a step) is split in fixed ranges, and the
+  // barrier before the contacts waits for the slowest. The two cores of the development machine do not run at
+  // the same speed (one took 15-30 % longer for the same work, and which one changed from run to run): an equal
+  // split left the faster thread waiting 40-80 us a step. So each thread's time per body is measured every step
+  // (smoothed over ~8 steps) and the bodies split in proportion to the speeds. The contacts are balanced by
+  // stealing chunks (run_chunks), and no result depends on which thread does what: the same bits.
+  const std::size_t nt = body_split.size() - 1, nb = st.bodies.size();
+  if (nt < 2 || owner_team() != team_size() || body_split.back() != nb) return;
+  if (body_cost.size() != nt) body_cost.assign(nt, 0.0);
+  Real speed_sum = 0;
+  for (std::size_t t = 0; t < nt; ++t) {
+    const std::size_t n = body_split[t + 1] - body_split[t];
+    if (n == 0 || !(body_seconds[t] > 0)) return;  // nothing measured this step: keep the split
+    const Real c = body_seconds[t] / static_cast<Real>(n);
+    body_cost[t] = body_cost[t] > 0 ? body_cost[t] + 0.125 * (c - body_cost[t]) : c;
+    speed_sum += 1 / body_cost[t];
+  }
+  Real before = 0;
+  for (std::size_t t = 1; t < nt; ++t) {
+    before += 1 / body_cost[t - 1];
+    const std::size_t cut = static_cast<std::size_t>(std::llround(static_cast<Real>(nb) * before / speed_sum));
+    body_split[t] = std::clamp(cut, body_split[t - 1], nb);
+  }
 }
 
 void Simulation::Impl::run_chunks(Scratch& sc, const StepContext& ctx) {
@@ -853,6 +880,7 @@ void Simulation::Impl::advance(long long n_steps) {
   {
     const std::size_t t = static_cast<std::size_t>(thread_id());
     Real clock = time;
+    std::chrono::steady_clock::time_point body_start;
     for (long long k = 0; k < n_steps; ++k) {
       const Real t_force = second_order ? clock + dt : clock;
       const StepContext ctx{dt, t_force, step0 + k};
@@ -868,12 +896,16 @@ void Simulation::Impl::advance(long long n_steps) {
         integ.pre_force(b, dt, b0, b1);
         if (second_order) thread_m2[t] = update_sphere_range(b0, b1, k > 0 || measure_first);
       }
+      if (k > 0) body_seconds[t] = std::chrono::duration<double>(std::chrono::steady_clock::now() - body_start).count();
       // every thread's positions and displacement are in place after this barrier; forces_in_region combines them
       if (second_order || k > 0) {
 #pragma omp barrier
       }
+      // no thread reads the body split until the contacts' barrier: the master may move it now
+      if (k > 0 && t == 0) balance_bodies();
       forces_in_region(ctx);
       if (region_error) break;  // set before a barrier that every thread passed: all leave at the same step
+      body_start = std::chrono::steady_clock::now();  // this thread's body work: sums, kick, drift, sphere update
       // the split may be new: a rebuild in the force pass re-balances it (every thread passed a barrier since)
       const auto [b0, b1] = body_range();
       reduce_bodies(b0, b1, thread_cpp[t], thread_cpw[t]);
@@ -993,6 +1025,7 @@ Simulation::Simulation(SimulationSetup setup) : p_(std::make_unique<Impl>()) {
   m.thread_m2.assign(m.scratch.size(), 0.0);
   m.thread_cpp.assign(m.scratch.size(), 0);
   m.thread_cpw.assign(m.scratch.size(), 0);
+  m.body_seconds.assign(m.scratch.size(), 0.0);
   for (auto& sc : m.scratch) {
     sc.in.resize(contact_blocks(static_cast<std::size_t>(m.chunk)));
     sc.out.resize(contact_blocks(static_cast<std::size_t>(m.chunk)));

@@ -149,6 +149,11 @@ struct Simulation::Impl {
   // space order), instead of reading them across the cores.
   std::vector<Index> chunk_lo, chunk_hi;
   void assign_chunks(int team_threads);  // chunk_begin, body_split, empty queues for this pass (serial)
+  // Moves body_split so that each thread's body work takes the same time (master, between the positions' and the
+  // contacts' barriers of a step): body_seconds is each thread's last measured body work, body_cost its smoothed
+  // seconds per body.
+  void balance_bodies();
+  std::vector<double> body_seconds, body_cost;
   // Per-thread partial results of a parallel region, combined in thread order after it.
   std::vector<Real> thread_m2;
   Real max_displacement() const {  // over thread_m2, keeping a NaN
