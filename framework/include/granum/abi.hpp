@@ -10,8 +10,9 @@
 #include "granum/version.hpp"
 
 // Bump on ANY change to granum/api/, params.hpp, plugin.hpp or the kernel headers' data layouts.
-#define GRANUM_ABI_VERSION 5  // 2: Observer/Inserter save_state/load_state; 3: ContactOut::energy; 4: Integrator ranges;
-                               // 5: ContactBatch in blocks (ContactInBlock / ContactOutBlock)
+#define GRANUM_ABI_VERSION 6  // 2: Observer/Inserter save_state/load_state; 3: ContactOut::energy; 4: Integrator ranges;
+                               // 5: ContactBatch in blocks (ContactInBlock / ContactOutBlock);
+                               // 6: ContactBatch::overwrite, ContactModelInfo::overwrites_outputs
 
 #define GRANUM_ABI_STR2(x) #x
 #define GRANUM_ABI_STR(x) GRANUM_ABI_STR2(x)

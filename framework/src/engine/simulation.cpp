@@ -561,9 +561,10 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
     return;
   }
   const std::size_t nb = contact_blocks(n);
-  // one memset for all blocks: fill_n copied a zero block per block with `rep movsq` (8 % of this function)
+  // cleared for a model that adds to them (ContactModelInfo::overwrites_outputs); one memset for all blocks:
+  // fill_n copied a zero block per block with `rep movsq` (8 % of this function)
   static_assert(std::is_trivially_copyable_v<ContactOutBlock>);
-  std::memset(static_cast<void*>(sc.out.data()), 0, nb * sizeof(ContactOutBlock));
+  if (!overwrite_outputs) std::memset(static_cast<void*>(sc.out.data()), 0, nb * sizeof(ContactOutBlock));
   ContactBatch batch;
   batch.in = std::span<const ContactInBlock>(sc.in.data(), nb);
   batch.out = std::span<ContactOutBlock>(sc.out.data(), nb);
@@ -571,6 +572,7 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
   batch.history = h ? sc.hist.data() : nullptr;
   batch.history_stride = H;
   batch.history_offset = 0;
+  batch.overwrite = overwrite_outputs;
   s.contact->compute(batch, ctx);
   Real e = 0;
   co.resize(n);  // grows to the largest chunk once; no allocation in the steady state
@@ -996,6 +998,7 @@ Simulation::Simulation(SimulationSetup setup) : p_(std::make_unique<Impl>()) {
   m.ins_cell = 2.0 * std::max(m.r_max, rmin);
   const ContactModelInfo info = s.contact->info();
   m.H = info.history_doubles;
+  m.overwrite_outputs = info.overwrites_outputs;
   s.contact->prepare(s.materials, s.interactions);
   s.wall_names.resize(s.walls.size());
   for (std::size_t w = 0; w < s.walls.size(); ++w) {

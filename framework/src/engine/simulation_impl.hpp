@@ -93,6 +93,11 @@ struct Simulation::Impl {
   // in about one case in four: 72 B per slot would be the largest memory item): chunk c's touching contacts in slot
   // order, and per slot its index there (valid when touch == 1).
   struct ContactForce {
+    // user-provided and empty: the resize() of a chunk's outputs, which process_chunk writes in full, would
+    // otherwise zero them first (value initialisation: a memset that took 2 % of a drum step)
+    ContactForce() {}  // NOLINT(modernize-use-equals-default): "= default" would bring the zeroing back
+    ContactForce(const Vec3& f_, const Vec3& ti_, const Vec3& tj_, Index i_, Index j_)
+        : f(f_), ti(ti_), tj(tj_), i(i_), j(j_) {}
     Vec3 f, ti, tj;
     Index i, j;  // the spheres (j = -1 for a wall contact): what the reduction adds the force to
   };
@@ -258,6 +263,7 @@ struct Simulation::Impl {
   void maybe_check(bool force) const;    // the health check when due (or forced), throws SimulationError
   void maybe_checkpoint(const Simulation& self) const;
   void process_chunk(std::size_t chunk_id, Scratch& sc, const StepContext& ctx, Real& energy);
+  bool overwrite_outputs = false;  // the contact model sets its outputs (ContactBatch::overwrite): not cleared
   std::vector<Real> chunk_energy;        // elastic energy per contact chunk of the last force evaluation
   Real elastic_energy = 0;
   void fill_view() const;

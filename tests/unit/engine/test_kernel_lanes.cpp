@@ -70,10 +70,17 @@ struct Result {
   std::vector<Real> history;
 };
 
+// overwrite: the outputs start as NaN and the batch says so (ContactBatch::overwrite); else they start cleared.
 template <class Model>
-Result run(const Model& model, const std::vector<ContactIn>& contacts, std::vector<Real> history, int stride) {
+Result run(const Model& model, const std::vector<ContactIn>& contacts, std::vector<Real> history, int stride,
+           bool overwrite = false) {
   const std::vector<ContactInBlock> in = to_blocks(contacts);
   std::vector<ContactOutBlock> out(in.size());
+  if (overwrite) {
+    const ContactOut nan{Vec3::Constant(NAN), Vec3::Constant(NAN), Vec3::Constant(NAN), NAN, NAN, NAN};
+    for (auto& b : out)
+      for (int l = 0; l < static_cast<int>(kContactBlock); ++l) b.set(l, nan);
+  }
   Result r;
   r.history = std::move(history);
   ContactBatch batch;
@@ -82,6 +89,7 @@ Result run(const Model& model, const std::vector<ContactIn>& contacts, std::vect
   batch.count = contacts.size();
   batch.history = stride > 0 ? r.history.data() : nullptr;
   batch.history_stride = stride;
+  batch.overwrite = overwrite;
   StepContext ctx;
   ctx.dt = 5e-6;
   model.compute(batch, ctx);
@@ -158,6 +166,42 @@ TEST_CASE("lane form matches the scalar law for every option of the lane-capable
   plain.normal.limit_force = true;  // F_n >= 0: the clamp runs on receding contacts
   plain.tangential.damping = false;
   check_lanes_match_scalar(plain);
+}
+
+TEST_CASE("a full law told to overwrite its outputs sets every one: the same as adding to cleared outputs",
+          "[lanes]") {
+  // Reference: adding to zero is exact, so overwriting (ContactBatch::overwrite, which lets the engine skip clearing
+  // the outputs) must give the same bits, in the lane loop and in the scalar loop; a field left unset would keep
+  // the NaN the outputs start with here.
+  Tables tab;
+  BatchedContactModel<HMCdt> lanes;
+  BatchedContactModel<HMCdt, LoopForm::scalar> scalar;
+  BatchedContactModel<HMEpsd> epsd;  // no lane form
+  CHECK(lanes.info().overwrites_outputs);
+  lanes.prepare(tab.m, tab.t);
+  scalar.prepare(tab.m, tab.t);
+  epsd.prepare(tab.m, tab.t);
+  std::mt19937_64 g(7);
+  const auto check = [&](const auto& model, std::size_t n) {
+    const std::vector<ContactIn> in = contacts(n, g);
+    const int stride = model.info().history_doubles;
+    std::vector<Real> hist(n * static_cast<std::size_t>(stride), 1e-6);
+    const Result a = run(model, in, hist, stride, true), b = run(model, in, hist, stride, false);
+    for (std::size_t k = 0; k < n; ++k) {
+      INFO("batch of " << n << ", contact " << k);
+      CHECK(same(a.out[k].force, b.out[k].force));
+      CHECK(same(a.out[k].torque_i, b.out[k].torque_i));
+      CHECK(same(a.out[k].torque_j, b.out[k].torque_j));
+      CHECK(same(a.out[k].fn, b.out[k].fn));
+      CHECK(same(a.out[k].fn_elastic, b.out[k].fn_elastic));
+      CHECK(same(a.out[k].energy, b.out[k].energy));
+    }
+  };
+  for (std::size_t n : {1, 3, 4, 5, 9, 200}) {
+    check(lanes, n);
+    check(scalar, n);
+    check(epsd, n);
+  }
 }
 
 TEST_CASE("a law without a lane form runs contact by contact", "[lanes]") {

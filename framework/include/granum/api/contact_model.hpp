@@ -143,6 +143,10 @@ struct ContactBatch {
   Real* history = nullptr;
   int history_stride = 0;
   int history_offset = 0;
+  // true: out[] holds no values yet (not even zeros) and the model computes the whole contact: it sets every output
+  // field instead of adding to it. The core sets it only for a model whose info() says overwrites_outputs; every
+  // other model gets out[] cleared (composites: each slot adds its part).
+  bool overwrite = false;
   std::size_t size() const { return count; }
   ContactIn input(std::size_t k) const { return in[k / kContactBlock].get(static_cast<int>(k % kContactBlock)); }
   ContactOut output(std::size_t k) const { return out[k / kContactBlock].get(static_cast<int>(k % kContactBlock)); }
@@ -165,6 +169,9 @@ struct ContactModelInfo {
   ParamSchema pair_params;      // keys of [interactions."a-b"]
   int history_doubles = 0;      // per-contact state this model keeps
   bool cohesive = false;        // may act beyond touching (needs a contact margin)
+  // compute() honours ContactBatch::overwrite (sets every field of out[] then): the core skips clearing the
+  // outputs, a store of 40 doubles per 4 contacts that the model would read back at once (~3 % of a step).
+  bool overwrites_outputs = false;
 };
 
 class GRANUM_API ContactModel {

@@ -106,6 +106,7 @@ class BatchedContactModel final : public ContactModel {
     i.pair_params = Law::pair_params();
     i.history_doubles = Law::kHistory;
     i.cohesive = false;
+    i.overwrites_outputs = Law::kSlot == ContactSlot::full;  // a full law starts from zero outputs (below)
     return i;
   }
 
@@ -133,7 +134,7 @@ class BatchedContactModel final : public ContactModel {
       // laws (through the arrays, every store to the output forced the next law to reload the input and recompute
       // what depends on it, e.g. sqrt(R* delta) in both the normal and the tangential law).
       const ContactIn c = batch.input(k);
-      ContactOut o = batch.output(k);
+      ContactOut o = batch.overwrite ? ContactOut{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), 0, 0, 0} : batch.output(k);
       law_.eval(c, o, h ? h + k * stride : nullptr, table[c.pair], ctx);
       batch.set_output(k, o);
     }
@@ -163,7 +164,7 @@ class BatchedContactModel final : public ContactModel {
         else if (h) std::copy_n(h + (k0 + lv) * stride, Law::kHistory, scratch[l]);
       }
       const ContactLanes c = load_lanes(in);
-      OutLanes o = load_lanes(batch.out[b]);
+      OutLanes o = batch.overwrite ? zero_out_lanes() : load_lanes(batch.out[b]);
       law_.eval_lanes(c, o, hl, p, ctx);
       store_lanes(o, batch.out[b]);
     }

@@ -128,6 +128,11 @@ inline OutLanes load_lanes(const ContactOutBlock& b) {
   return OutLanes{load(b.force), load(b.torque_i), load(b.torque_j), load(b.fn), load(b.fn_elastic), load(b.energy)};
 }
 
+inline OutLanes zero_out_lanes() {
+  const LReal z(0.0);
+  return OutLanes{{z, z, z}, {z, z, z}, {z, z, z}, z, z, z};
+}
+
 inline void store_lanes(const OutLanes& o, ContactOutBlock& b) {
   store(o.force, b.force);
   store(o.torque_i, b.torque_i);
