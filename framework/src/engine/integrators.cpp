@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "granum/kernels/lanes.hpp"
+
 namespace granum {
 
 namespace {
@@ -68,6 +70,44 @@ inline bool isotropic(const Vec3& I) { return I.x() == I.y() && I.y() == I.z(); 
   return omega_from_inverse(q, inv_I, L);
 }
 
+// The rotation of kLanes consecutive isotropic bodies (spheres: most bodies of a sphere bed) at once: advance()
+// with w = L / I over SIMD lanes, the same operations in the same order, so the same bits; the quaternion product
+// in the order of Eigen's SSE2 kernel (Geometry_SIMD.h), which dq * q runs in the scalar form. Returns false,
+// changing nothing, when a lane leaves the common path (no spin, a half angle beyond the Taylor series, a norm
+// drifted beyond the Newton step): the caller then rotates the bodies one by one. Half of rotate_range's time
+// in a sphere drum (~9 % of a step) before; the lanes halve it.
+bool rotate_isotropic_lanes(BodyArrays& b, Real dt, std::size_t g) {
+  using kernels::LReal;
+  namespace stdx = std::experimental;
+  constexpr int W = kernels::kLanes;
+  const auto lane = [&](auto f) { return LReal([&](auto l) { return f(g + static_cast<std::size_t>(l)); }); };
+  const LReal I = lane([&](std::size_t k) { return b.inertia[k].x(); });
+  const LReal wx = lane([&](std::size_t k) { return b.L[k].x(); }) / I;
+  const LReal wy = lane([&](std::size_t k) { return b.L[k].y(); }) / I;
+  const LReal wz = lane([&](std::size_t k) { return b.L[k].z(); }) / I;
+  const LReal w2 = wx * wx + wy * wy + wz * wz;
+  const LReal h2 = 0.25 * w2 * dt * dt;
+  if (!stdx::all_of(w2 > 0) || !stdx::all_of(h2 < 1e-4)) return false;
+  const LReal s_over_w = 0.5 * dt * (1.0 - h2 * (1.0 / 6.0 - h2 * (1.0 / 120.0 - h2 * (1.0 / 5040.0))));
+  const LReal c = 1.0 - h2 * (0.5 - h2 * (1.0 / 24.0 - h2 * (1.0 / 720.0 - h2 * (1.0 / 40320.0))));
+  const LReal ax = wx * s_over_w, ay = wy * s_over_w, az = wz * s_over_w, aw = c;  // dq
+  const LReal bx = lane([&](std::size_t k) { return b.q[k].x(); }), by = lane([&](std::size_t k) { return b.q[k].y(); });
+  const LReal bz = lane([&](std::size_t k) { return b.q[k].z(); }), bw = lane([&](std::size_t k) { return b.q[k].w(); });
+  const LReal qx = (aw * bx + ay * bz) - (az * by - ax * bw);
+  const LReal qy = (aw * by + ay * bw) + (az * bx - ax * bz);
+  const LReal qz = (aw * bz - ay * bx) + (az * bw + ax * by);
+  const LReal qw = (aw * bw - ay * by) - (az * bz + ax * bx);
+  const LReal n2 = (qx * qx + qz * qz) + (qy * qy + qw * qw);  // Eigen's squaredNorm of 4 over two packets
+  if (!stdx::all_of(stdx::abs(n2 - 1.0) < 1e-10)) return false;
+  const LReal f = 1.5 - 0.5 * n2;
+  for (int l = 0; l < W; ++l) {
+    const std::size_t k = g + static_cast<std::size_t>(l);
+    b.q[k].coeffs() << qx[l] * f[l], qy[l] * f[l], qz[l] * f[l], qw[l] * f[l];
+    b.omega[k] = Vec3(wx[l], wy[l], wz[l]);
+  }
+  return true;
+}
+
 // rotate() for bodies [begin, end), in groups of kGroup bodies taken stage by stage (each stage of the midpoint
 // rule for the whole group, then the next). One body's rotation is a chain of ~250 dependent operations, too long
 // for the out-of-order window to overlap the next body's: body by body, the clumps' rotation ran at the chain's
@@ -77,8 +117,19 @@ void rotate_range(BodyArrays& b, Real dt, std::size_t begin, std::size_t end) {
   Vec3 inv_I[kGroup], w[kGroup];
   Quat qh[kGroup];
   bool iso[kGroup];
+  constexpr std::size_t W = static_cast<std::size_t>(kernels::kLanes);
   for (std::size_t g = begin; g < end; g += kGroup) {
     const std::size_t n = std::min(kGroup, end - g);
+    if (n == kGroup) {  // a whole group of isotropic bodies: over lanes, kLanes at a time
+      bool all_iso = true;
+      for (std::size_t k = 0; k < n; ++k) all_iso = all_iso && isotropic(b.inertia[g + k]);
+      if (all_iso) {
+        std::size_t done = 0;
+        while (done < n && rotate_isotropic_lanes(b, dt, g + done)) done += W;
+        for (std::size_t k = done; k < n; ++k) b.omega[g + k] = rotate(b.q[g + k], b.inertia[g + k], b.L[g + k], dt);
+        continue;
+      }
+    }
     for (std::size_t k = 0; k < n; ++k) {
       const Vec3& I = b.inertia[g + k];
       iso[k] = isotropic(I);
