@@ -130,38 +130,47 @@ interval = 1.0
 TEST_CASE("small wheat drum: AOR finite, in (10, 70) deg, and larger with particle-particle friction", "[wheat][drum]") {
   const fs::path d = temp_dir("aor");
   write(d / "drum.toml", small_drum());
-  Real aor[2] = {0, 0};
+  // 150 seeds make a short, lumpy free surface: one run's AOR (3 samples) moved by up to 10 deg when only the last
+  // bits changed (a -march=native build: 39.8 instead of 49.2 deg at mu_s = 0.5). Measured over seeds 7-11 (portable
+  // build), AOR(0.5) - AOR(0.1) = 15.0, 5.4, 2.9, 3.4, 12.2 deg. So the friction effect is asserted on the mean of
+  // three seeds (7, 8, 9: +7.8 deg portable, +8.8 deg native), each run still checked on its own.
+  Real aor_sum[2] = {0, 0};
   const double mu[2] = {0.1, 0.5};
+  const int seeds[3] = {7, 8, 9};
   // GRANUM_TEST_REDUCED=1 (the sanitizer pass of CI, scripts/sanitize.sh): one short run of 40 seeds, checked for a
   // clean exit and well-formed outputs only; the physics (the AOR and its growth with friction) is asserted by the
-  // full-size run of the normal suite.
+  // full-size runs of the normal suite.
   const bool reduced = granum::test::reduced_size();
-  for (int k = 0; k < (reduced ? 1 : 2); ++k) {
-    const fs::path out = d / ("run_" + std::to_string(k));
-    const int rc = run_granum("run \"" + (d / "drum.toml").string() + "\" --output \"" + out.string() +
-                                  "\" --set 'interactions.\"wheat-wheat\".static_friction=" + std::to_string(mu[k]) + "'" +
-                                  (reduced ? " --set simulation.duration=0.3 --set inserters.fill.count=40" : ""),
-                              d / ("log_" + std::to_string(k) + ".txt"));
-    INFO(slurp(d / ("log_" + std::to_string(k) + ".txt")));
-    REQUIRE(rc == 0);
-    const auto j = nlohmann::json::parse(slurp(out / "results.json"));
-    if (reduced) {
-      WARN("reduced size (GRANUM_TEST_REDUCED=1): outputs checked, not the AOR");
-      continue;
+  for (int si = 0; si < (reduced ? 1 : 3); ++si)
+    for (int k = 0; k < (reduced ? 1 : 2); ++k) {
+      const std::string tag = si == 0 ? std::to_string(k) : std::to_string(k) + "_seed" + std::to_string(seeds[si]);
+      const fs::path out = d / ("run_" + tag);
+      const int rc = run_granum("run \"" + (d / "drum.toml").string() + "\" --output \"" + out.string() +
+                                    "\" --set simulation.seed=" + std::to_string(seeds[si]) +
+                                    " --set 'interactions.\"wheat-wheat\".static_friction=" + std::to_string(mu[k]) + "'" +
+                                    (reduced ? " --set simulation.duration=0.3 --set inserters.fill.count=40" : ""),
+                                d / ("log_" + tag + ".txt"));
+      INFO(slurp(d / ("log_" + tag + ".txt")));
+      REQUIRE(rc == 0);
+      const auto j = nlohmann::json::parse(slurp(out / "results.json"));
+      if (reduced) {
+        WARN("reduced size (GRANUM_TEST_REDUCED=1): outputs checked, not the AOR");
+        continue;
+      }
+      REQUIRE(j["results"].contains("aor.aor_mean_deg"));
+      REQUIRE(j["results"]["aor.aor_mean_deg"].is_number());
+      const Real aor = j["results"]["aor.aor_mean_deg"].get<double>();
+      CHECK(std::isfinite(aor));
+      CHECK(aor > 10.0);
+      CHECK(aor < 70.0);
+      aor_sum[k] += aor;
+      CHECK(j["results"]["aor.samples"].get<double>() == 3);
+      CHECK(fs::exists(out / "aor.csv"));
+      CHECK(fs::exists(out / "aor_sample_1.svg"));
+      CHECK(fs::exists(out / "aor_sample_3.svg"));
     }
-    REQUIRE(j["results"].contains("aor.aor_mean_deg"));
-    REQUIRE(j["results"]["aor.aor_mean_deg"].is_number());
-    aor[k] = j["results"]["aor.aor_mean_deg"].get<double>();
-    CHECK(std::isfinite(aor[k]));
-    CHECK(aor[k] > 10.0);
-    CHECK(aor[k] < 70.0);
-    CHECK(j["results"]["aor.samples"].get<double>() == 3);
-    CHECK(fs::exists(out / "aor.csv"));
-    CHECK(fs::exists(out / "aor_sample_1.svg"));
-    CHECK(fs::exists(out / "aor_sample_3.svg"));
-  }
-  INFO("AOR(mu_s = 0.1) = " << aor[0] << " deg, AOR(mu_s = 0.5) = " << aor[1] << " deg");
-  if (!reduced) CHECK(aor[1] >= aor[0] + 5.0);
+  INFO("mean AOR over seeds 7-9: mu_s = 0.1: " << aor_sum[0] / 3 << " deg, mu_s = 0.5: " << aor_sum[1] / 3 << " deg");
+  if (!reduced) CHECK(aor_sum[1] / 3 >= aor_sum[0] / 3 + 4.0);
 
   // The VTK output of the first run: every file the .pvd lists is well-formed XML with 3 coordinates per point and
   // whole seeds; the last particle frame holds every sphere of the final state.

@@ -82,6 +82,17 @@ Real corotation(const Simulation& sim, Real rpm) {
   return sum / static_cast<Real>(b.size()) / (rpm * 2 * kPi / 60);
 }
 
+// A wider drum (a few hundred spheres) cut into contact chunks of 64 slots, so that two threads both take part;
+// the drum turns from `start`.
+DrumCase small_chunks(Real start) {
+  DrumCase c;
+  c.D = 0.06;
+  c.L = 0.016;
+  c.start = start;
+  c.chunk = 64;
+  return c;
+}
+
 bool bitwise_equal(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
 }
@@ -115,11 +126,7 @@ TEST_CASE("drum: results are bitwise identical with 1 and 2 threads", "[engine][
   // Reference: the fixed-order reduction (each body gets its contacts in slot order) makes every floating-point sum
   // independent of the thread count; so does the renumbering of the bodies in space order (a function of the
   // positions only). Small chunks so that both threads really take part.
-  DrumCase c;
-  c.D = 0.06;
-  c.L = 0.016;
-  c.start = 0.05;
-  c.chunk = 64;
+  DrumCase c = small_chunks(0.05);
   c.reorder_every = GENERATE(0, 3);
   INFO("reorder_every " << c.reorder_every);
   auto a = drum_sim(c);
@@ -168,11 +175,7 @@ TEST_CASE("many steps in one parallel region equal as many single steps, bit for
   // arithmetic is the same as one step per call, so the trajectories must agree bit for bit. Both integrator
   // orders (the first-order one measures the displacement after the drift: carried from step to step inside the
   // region), health checks every 37 steps, a rain inserter active for part of the run, 2 threads, small chunks.
-  DrumCase c;
-  c.D = 0.06;
-  c.L = 0.016;
-  c.start = 0.02;
-  c.chunk = 64;
+  DrumCase c = small_chunks(0.02);
   c.threads = 2;
   c.check_every = 37;
   c.euler = GENERATE(false, true);

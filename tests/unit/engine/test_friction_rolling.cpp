@@ -195,7 +195,7 @@ TEST_CASE("free rotation of an asymmetric clump conserves energy and angular mom
 }
 
 TEST_CASE("the integrators' grouped rotation equals the one-body rotation bit for bit", "[engine][integrator]") {
-  // Reference: rotate_body, the per-body midpoint rotation. The integrators take the rotation stage by stage over
+  // (to rounding with FMA contraction.) Reference: rotate_body, the per-body midpoint rotation. The integrators take the rotation stage by stage over
   // groups of bodies (for speed); each body must still get exactly rotate_body's operations, whatever its place in a
   // group, with isotropic and asymmetric bodies mixed and a body count that is not a multiple of the group size.
   std::mt19937_64 rng(11);
@@ -226,8 +226,14 @@ TEST_CASE("the integrators' grouped rotation equals the one-body rotation bit fo
       const Vec3 w = rotate_body(q, b.inertia[k], L, dt);
       INFO((use_euler ? "euler" : "verlet") << ", body " << k);
       CHECK(got.L[k] == L);
+#if defined(__FMA__)
+      // with FMA contraction (-march=native) the compiler may fuse the grouped and the one-body code differently
+      CHECK((got.q[k].coeffs() - q.coeffs()).norm() <= 1e-14);
+      CHECK((got.omega[k] - w).norm() <= 1e-13 * w.norm());
+#else
       CHECK(got.q[k].coeffs() == q.coeffs());
       CHECK(got.omega[k] == w);
+#endif
     }
   }
 }

@@ -106,6 +106,15 @@ bool same(Real a, Real b) {
 }
 bool same(const Vec3& a, const Vec3& b) { return same(a.x(), b.x()) && same(a.y(), b.y()) && same(a.z(), b.z()); }
 
+void check_same(const ContactOut& a, const ContactOut& b) {
+  CHECK(same(a.force, b.force));
+  CHECK(same(a.torque_i, b.torque_i));
+  CHECK(same(a.torque_j, b.torque_j));
+  CHECK(same(a.fn, b.fn));
+  CHECK(same(a.fn_elastic, b.fn_elastic));
+  CHECK(same(a.energy, b.energy));
+}
+
 // Runs Law through both loops on batches of every size from 1 to 2 kLanes + 1 and on one of 1000 contacts;
 // returns how many contacts slid (|F_t| at the Coulomb limit) so a caller can check both regimes were exercised.
 template <class Law>
@@ -131,12 +140,7 @@ std::size_t check_lanes_match_scalar(const Law& law) {
     const Result a = run(lanes, in, hist, stride), b = run(scalar, in, hist, stride);
     for (std::size_t k = 0; k < n; ++k) {
       INFO("batch of " << n << ", contact " << k << ", wall " << in[k].wall << ", pair " << in[k].pair);
-      CHECK(same(a.out[k].force, b.out[k].force));
-      CHECK(same(a.out[k].torque_i, b.out[k].torque_i));
-      CHECK(same(a.out[k].torque_j, b.out[k].torque_j));
-      CHECK(same(a.out[k].fn, b.out[k].fn));
-      CHECK(same(a.out[k].fn_elastic, b.out[k].fn_elastic));
-      CHECK(same(a.out[k].energy, b.out[k].energy));
+      check_same(a.out[k], b.out[k]);
       const Vec3 ft = b.out[k].force - b.out[k].force.dot(in[k].n) * in[k].n;
       const Real mu = tab.t.get(in[k].pair / 3, in[k].pair % 3, "static_friction");
       if (mu > 0 && std::abs(ft.norm() - mu * std::abs(b.out[k].fn)) <= 1e-9 * mu * std::abs(b.out[k].fn)) ++sliding;
@@ -189,12 +193,7 @@ TEST_CASE("a full law told to overwrite its outputs sets every one: the same as 
     const Result a = run(model, in, hist, stride, true), b = run(model, in, hist, stride, false);
     for (std::size_t k = 0; k < n; ++k) {
       INFO("batch of " << n << ", contact " << k);
-      CHECK(same(a.out[k].force, b.out[k].force));
-      CHECK(same(a.out[k].torque_i, b.out[k].torque_i));
-      CHECK(same(a.out[k].torque_j, b.out[k].torque_j));
-      CHECK(same(a.out[k].fn, b.out[k].fn));
-      CHECK(same(a.out[k].fn_elastic, b.out[k].fn_elastic));
-      CHECK(same(a.out[k].energy, b.out[k].energy));
+      check_same(a.out[k], b.out[k]);
     }
   };
   for (std::size_t n : {1, 3, 4, 5, 9, 200}) {

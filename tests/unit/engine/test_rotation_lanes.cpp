@@ -15,10 +15,12 @@ using namespace granum;
 
 namespace {
 
-bool same(Real a, Real b) {
+// Component c of a and b, vectors of norm `scale`: the same bits, or with FMA to rounding of the vector's norm.
+bool same(Real a, Real b, Real scale) {
 #if defined(__FMA__)
-  return std::abs(a - b) <= 1e-14 * std::max({std::abs(a), std::abs(b), 1e-300});
+  return std::abs(a - b) <= 1e-13 * scale;
 #else
+  (void)scale;
   return std::memcmp(&a, &b, sizeof(Real)) == 0;
 #endif
 }
@@ -60,8 +62,8 @@ void check_against_one_by_one(const Integrator& integ, BodyArrays b, Real dt, st
     const Vec3 w = (k >= begin && k < end) ? rotate_body(q, ref.inertia[k], ref.L[k], dt) : ref.omega[k];
     if (k < begin || k >= end) q = ref.q[k];
     INFO("body " << k << " of [" << begin << ", " << end << "), inertia " << ref.inertia[k].transpose());
-    for (int c = 0; c < 4; ++c) CHECK(same(b.q[k].coeffs()[c], q.coeffs()[c]));
-    for (int c = 0; c < 3; ++c) CHECK(same(b.omega[k][c], w[c]));
+    for (int c = 0; c < 4; ++c) CHECK(same(b.q[k].coeffs()[c], q.coeffs()[c], 1.0));
+    for (int c = 0; c < 3; ++c) CHECK(same(b.omega[k][c], w[c], w.norm()));
     if (!(b.q[k].coeffs() == ref.q[k].coeffs())) ++rotated;
   }
   CHECK(rotated > 0);
