@@ -682,7 +682,7 @@ void Simulation::Impl::balance_bodies() {
   // The threads' body work (sums, kick, drift, sphere update: ~30 % of a step) is split in fixed ranges, and the
   // barrier before the contacts waits for the slowest. The two cores of the development machine do not run at
   // the same speed (one took 15-30 % longer for the same work, and which one changed from run to run): an equal
-  // split left the faster thread waiting 40-80 us a step. So each thread's time per body is measured every step
+  // split left the faster thread waiting 33-111 us a step on average. So each thread's time per body is measured every step
   // (smoothed over ~8 steps) and the bodies split in proportion to the speeds. The contacts are balanced by
   // stealing chunks (run_chunks), and no result depends on which thread does what: the same bits.
   const std::size_t nt = body_split.size() - 1, nb = st.bodies.size();
