@@ -9,7 +9,8 @@
 set -euo pipefail
 # libgomp's default wait policy spins at every barrier; on a shared / oversubscribed machine a spinning thread burns
 # the core its partner needs (measured: 2-thread drum_spheres 5-10x slower). Passive waiting is the default here;
-# export OMP_WAIT_POLICY=active on a dedicated machine (the step has four barriers: spinning saves their wake-ups).
+# export OMP_WAIT_POLICY=active on a dedicated machine (a step has two barriers: spinning saves their wake-ups,
+# ~13 us each on the development VM, up to 10 % of a 10 000-sphere step with 2 threads; docs/performance.md).
 export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-passive}"
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 quick=0 native=OFF reps=3
