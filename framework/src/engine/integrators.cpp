@@ -74,8 +74,8 @@ inline bool isotropic(const Vec3& I) { return I.x() == I.y() && I.y() == I.z(); 
 // with w = L / I over SIMD lanes, the same operations in the same order, so the same bits; the quaternion product
 // in the order of Eigen's SSE2 kernel (Geometry_SIMD.h), which dq * q runs in the scalar form. Returns false,
 // changing nothing, when a lane leaves the common path (no spin, a half angle beyond the Taylor series, a norm
-// drifted beyond the Newton step): the caller then rotates the bodies one by one. Half of rotate_range's time
-// in a sphere drum (~9 % of a step) before; the lanes halve it.
+// drifted beyond the Newton step): the caller then rotates the bodies one by one. The rotation took 9 % of a
+// 1-thread sphere-drum step one by one, 4.8 % over lanes (perf).
 bool rotate_isotropic_lanes(BodyArrays& b, Real dt, std::size_t g) {
   using kernels::LReal;
   namespace stdx = std::experimental;

@@ -170,7 +170,7 @@ struct ContactModelInfo {
   int history_doubles = 0;      // per-contact state this model keeps
   bool cohesive = false;        // may act beyond touching (needs a contact margin)
   // compute() honours ContactBatch::overwrite (sets every field of out[] then): the core skips clearing the
-  // outputs, a store of 40 doubles per 4 contacts that the model would read back at once (~3 % of a step).
+  // outputs, a store of 48 doubles per 4 contacts that the model would read back at once (< 1 % of a step).
   bool overwrites_outputs = false;
 };
 
