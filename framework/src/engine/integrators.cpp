@@ -80,7 +80,8 @@ bool rotate_isotropic_lanes(BodyArrays& b, Real dt, std::size_t g) {
   using kernels::LReal;
   namespace stdx = std::experimental;
   constexpr int W = kernels::kLanes;
-  const auto lane = [&](auto f) { return LReal([&](auto l) { return f(g + static_cast<std::size_t>(l)); }); };
+  // lane l holds body g + l
+  const auto lane = [&](auto f) { return kernels::gather([&](int l) { return f(g + static_cast<std::size_t>(l)); }); };
   const LReal I = lane([&](std::size_t k) { return b.inertia[k].x(); });
   const LReal wx = lane([&](std::size_t k) { return b.L[k].x(); }) / I;
   const LReal wy = lane([&](std::size_t k) { return b.L[k].y(); }) / I;
