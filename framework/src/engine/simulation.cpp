@@ -1124,10 +1124,10 @@ bool Simulation::is_free(Index shape, const Vec3& x, const Quat& q) const {
 long long Simulation::Impl::quiet_steps(long long n) const {
   // The first step may follow anything; from the second on, none may need something serial before it (an active
   // inserter), and the health check may follow the last one only.
+  n = std::min(n, steps_to_multiple(s.checks.every));  // the step after which the health check runs ends the run
   long long q = 1;
   Real t = time;
   while (q < n) {
-    if (s.checks.every > 0 && (step + q) % s.checks.every == 0) break;  // checked after step q: the run ends there
     t += dt;  // the time at the start of step q + 1, added up as the steps add it
     bool inserting = false;
     for (const auto& ins : s.inserters) inserting = inserting || ins->active(t);
@@ -1193,7 +1193,7 @@ void Simulation::insert_initial() {
     // up to the next energy check, checkpoint or the time limit, whichever comes first (steps() runs them in one
     // parallel region where nothing else is due)
     long long q = check - m.settle_k % check;
-    if (m.checkpoint_every > 0 && m.s.checkpoint) q = std::min(q, m.checkpoint_every - m.step % m.checkpoint_every);
+    q = std::min(q, m.steps_to_checkpoint());
     {
       Real t = m.time;
       long long j = 0;
@@ -1245,9 +1245,8 @@ void Simulation::run() {
     // up to the next observer step, checkpoint or progress report (every 64 steps), in one call: steps() runs them
     // in one parallel region where nothing else is due; k is the last of them
     long long n = std::min(n_steps - k, 64 - (k & 63));
-    for (long long e : every)
-      if (e > 0) n = std::min(n, e - m.step % e);
-    if (m.checkpoint_every > 0 && m.s.checkpoint) n = std::min(n, m.checkpoint_every - m.step % m.checkpoint_every);
+    for (long long e : every) n = std::min(n, m.steps_to_multiple(e));
+    n = std::min(n, m.steps_to_checkpoint());
     steps(n);
     k += n - 1;
     for (std::size_t q = 0; q < m.s.observers.size(); ++q)

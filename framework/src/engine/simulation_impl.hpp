@@ -233,6 +233,15 @@ struct Simulation::Impl {
   // How many of the next n steps (>= 1) may run in one advance(): no inserter active before one of them but the
   // first, no health check due after one of them but the last.
   long long quiet_steps(long long n) const;
+  // Steps until the step count is a multiple of `every` (at least 1; "never" for every <= 0): where a schedule of
+  // observers, health checks or checkpoints falls due next.
+  long long steps_to_multiple(long long every) const {
+    return every > 0 ? every - step % every : std::numeric_limits<long long>::max();
+  }
+  // Steps until maybe_checkpoint() saves next.
+  long long steps_to_checkpoint() const {
+    return s.checkpoint ? steps_to_multiple(checkpoint_every) : std::numeric_limits<long long>::max();
+  }
   // n steps as Simulation::step() defines one: inserters, the first force pass if needed, advance(n), wall poses,
   // health check.
   void take_steps(Simulation& self, long long n);
