@@ -16,20 +16,35 @@
 #include <sstream>
 #include <string>
 #include <type_traits>
+#include <variant>
 #include <vector>
 
 #include "granum/core/malloc_policy.hpp"
 #include "granum/engine/integrators.hpp"
 #include "granum/engine/simulation.hpp"
 #include "granum/engine/walls/drum.hpp"
-#include "granum/kernels/batched_contact_model.hpp"
-#include "granum/kernels/normal_hertz.hpp"
-#include "granum/kernels/rolling.hpp"
-#include "granum/kernels/tangential_mindlin.hpp"
+#include "granum/registry.hpp"
+#include "granum/registry/plugin_loader.hpp"
 
 namespace granum::bench {
 
-using HMCdt = kernels::Compose<kernels::HertzNormal, kernels::MindlinNoSlip, kernels::RollingCdt>;
+// The contact law as a scenario gets it: the hertz_mindlin plugin (rolling = cdt, its defaults otherwise) from the
+// build tree, through the loader, so its AVX2 build is timed where the CPU has AVX2 (GRANUM_ISA=baseline for the
+// other; registry/plugin_isa.hpp). The library stays loaded for the process; the Owned model keeps it referenced.
+inline Owned<ContactModel> hertz_mindlin_cdt() {
+  Registry registry;
+  PluginLoader loader(registry);
+  loader.add_search_dir(GRANUM_BUILD_PLUGIN_DIR);
+  if (!loader.ensure(Kind::contact_model, "hertz_mindlin"))
+    throw PluginError("no hertz_mindlin plugin in " GRANUM_BUILD_PLUGIN_DIR " (build the plugins first)");
+  const RegistryEntry* e = registry.find(Kind::contact_model, "hertz_mindlin");
+  ParamTable params;
+  for (const ParamSpec& spec : e->params)
+    if (!std::holds_alternative<std::monostate>(spec.default_value)) params.set(spec.name, spec.default_value, {});
+  params.set("rolling", std::string("cdt"), {});
+  std::fprintf(stderr, "contact law: %s\n", e->origin.c_str());
+  return registry.make<ContactModel>(Kind::contact_model, "hertz_mindlin", params, BuildContext{});
+}
 
 inline long peak_rss_kib() {
   std::ifstream f("/proc/self/status");
@@ -100,7 +115,7 @@ inline SimulationSetup drum_setup(const DrumSpec& d, std::vector<ShapeLibraryEnt
   s.interactions.set(0, 0, "static_friction", 0.3);
   s.interactions.set(0, 0, "rolling_friction", 0.3);
   s.shapes = std::move(shapes);
-  s.contact = own<ContactModel>(std::make_unique<kernels::BatchedContactModel<HMCdt>>());
+  s.contact = hertz_mindlin_cdt();
   DrumConfig dc;
   dc.inner_diameter = d.diameter;
   dc.inner_length = d.length;

@@ -1,4 +1,5 @@
-// Kernel micro-benchmarks (Google Benchmark): the fused Hertz-Mindlin + CDT contact kernel (contacts/s), the
+// Kernel micro-benchmarks (Google Benchmark): the fused Hertz-Mindlin + CDT contact kernel of the hertz_mindlin
+// plugin (contacts/s; GRANUM_ISA=baseline times the baseline build where the CPU would take the AVX2 one), the
 // neighbour rebuild (linked cells + Verlet pairs + wall candidates + history merge + CSR) on a 10 000-sphere drum
 // lattice, the analytic drum wall (candidate search, exact geometry) and the Euler step of 9000 wheat clumps
 // (translation + midpoint rotation: the integrator's share of a drum_wheat step).
@@ -37,8 +38,8 @@ void BM_ContactKernel(benchmark::State& state) {
   const std::size_t n = static_cast<std::size_t>(state.range(0));
   DrumSpec d;
   SimulationSetup s = drum_setup(d, {});
-  kernels::BatchedContactModel<HMCdt> model;
-  model.prepare(s.materials, s.interactions);
+  Owned<ContactModel> model = hertz_mindlin_cdt();  // the plugin's build for this CPU, as in a scenario
+  model->prepare(s.materials, s.interactions);
   const auto in = to_blocks(random_contacts(n, 1));
   std::vector<ContactOutBlock> out(in.size());
   std::vector<Real> hist(n * 3, 0.0);
@@ -51,7 +52,7 @@ void BM_ContactKernel(benchmark::State& state) {
     b.count = n;
     b.history = hist.data();
     b.history_stride = 3;
-    model.compute(b, ctx);
+    model->compute(b, ctx);
     benchmark::DoNotOptimize(out.data());
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * n));

@@ -33,6 +33,7 @@ std::unique_ptr<Runtime> make_runtime() {
   dirs.push_back(GRANUM_INSTALL_PLUGIN_DIR);
   auto rt = std::make_unique<Runtime>(dirs);
   rt->share_dir = share_dir();
+  rt->loader().isa();  // a bad $GRANUM_ISA stops every command here (PluginError, exit 2), not as a missing plugin
   return rt;
 }
 

@@ -2,6 +2,7 @@
 // validates scenarios), as terminal text or as the Markdown reference manual.
 #include <fmt/format.h>
 
+#include <cstdlib>
 #include <fstream>
 
 #include "cli_common.hpp"
@@ -115,6 +116,9 @@ int cmd_plugins(Args& a) {
     for (const auto& p : rt->loader().search_dirs()) d += (d.empty() ? "" : ":") + p.string();
     return d;
   }());
+  const char* isa_env = std::getenv("GRANUM_ISA");
+  fmt::print("builds loaded: {} where a plugin has ISA variants (GRANUM_ISA={}; baseline, avx2 or auto)\n",
+             to_string(rt->loader().isa()), isa_env && *isa_env ? isa_env : "auto");
   for (const auto& e : errors) fmt::print(stderr, "warning: {}\n", e);
   return kOk;
 }

@@ -1,18 +1,19 @@
-# granum_add_plugin(<kind> <name> SOURCES <files...> [LINK <targets...>])
+# granum_add_plugin(<kind> <name> SOURCES <files...> [LINK <targets...>] [ISA_VARIANTS avx2])
 # Builds granum_<kind>_<name>.so as a MODULE with the core's exact ABI-relevant options: hidden visibility (only
 # the `granum_plugin_v1` alias is exported), -Wl,--no-undefined against libgranum (no lazy "symbol lookup error"
 # mid-run), and the core's compile definitions. Works in-tree (target `granum`) and out-of-tree after
 # find_package(Granum) (target `Granum::granum`).
-function(granum_add_plugin kind name)
-  cmake_parse_arguments(P "" "" "SOURCES;LINK" ${ARGN})
-  set(target granum_${kind}_${name})
-  add_library(${target} MODULE ${P_SOURCES})
+#
+# ISA_VARIANTS avx2 (for code that computes over kernels/lanes.hpp lanes, i.e. contact laws) also builds the same
+# sources for AVX2 into isa-avx2/granum_<kind>_<name>.so beside it, which the loader opens instead on CPUs with
+# AVX2 (granum/registry/plugin_isa.hpp). Skipped when GRANUM_ISA_VARIANTS is OFF (a -march=native build).
+function(_granum_plugin_module target output_dir)
   if(TARGET granum)
     set(core granum)
   else()
     set(core Granum::granum)
   endif()
-  target_link_libraries(${target} PRIVATE ${core} ${P_LINK})
+  target_link_libraries(${target} PRIVATE ${core} ${ARGN})
   if(TARGET granum_warnings)
     target_link_libraries(${target} PRIVATE granum_warnings)
   endif()
@@ -23,11 +24,52 @@ function(granum_add_plugin kind name)
     CXX_STANDARD 20
     CXX_STANDARD_REQUIRED ON)
   target_link_options(${target} PRIVATE -Wl,--no-undefined)
-  if(DEFINED GRANUM_BUILD_PLUGIN_DIR)
-    set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${GRANUM_BUILD_PLUGIN_DIR}")
+  if(output_dir)
+    set_target_properties(${target} PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${output_dir}")
   endif()
+endfunction()
+
+function(granum_add_plugin kind name)
+  cmake_parse_arguments(P "" "" "SOURCES;LINK;ISA_VARIANTS" ${ARGN})
+  set(target granum_${kind}_${name})
+  add_library(${target} MODULE ${P_SOURCES})
+  set(dir "")
+  if(DEFINED GRANUM_BUILD_PLUGIN_DIR)
+    set(dir "${GRANUM_BUILD_PLUGIN_DIR}")
+  endif()
+  _granum_plugin_module(${target} "${dir}" ${P_LINK})
   if(DEFINED GRANUM_PLUGIN_INSTALL_DIR AND NOT GRANUM_PLUGIN_NO_INSTALL)
     install(TARGETS ${target} LIBRARY DESTINATION "${GRANUM_PLUGIN_INSTALL_DIR}")
   endif()
   set_property(GLOBAL APPEND PROPERTY GRANUM_PLUGIN_TARGETS ${target})
+
+  if(NOT GRANUM_ISA_VARIANTS)
+    return()
+  endif()
+  foreach(isa ${P_ISA_VARIANTS})
+    if(NOT isa STREQUAL "avx2")
+      message(FATAL_ERROR "granum_add_plugin(${kind} ${name}): unknown ISA variant '${isa}' (known: avx2)")
+    endif()
+    set(vtarget ${target}_isa_${isa})
+    add_library(${vtarget} MODULE ${P_SOURCES})
+    set(vdir "${CMAKE_CURRENT_BINARY_DIR}/isa-${isa}")
+    if(dir)
+      set(vdir "${dir}/isa-${isa}")
+    endif()
+    _granum_plugin_module(${vtarget} "${vdir}" ${P_LINK})
+    set_target_properties(${vtarget} PROPERTIES OUTPUT_NAME ${target})
+    # -mno-fma -ffp-contract=off: no fused multiply-add, so every operation rounds as in the baseline build and the
+    # results are the same bits (with -mfma the bit-for-bit test in tests/integration/test_plugin_isa.cpp fails).
+    # EIGEN_MAX_ALIGN_BYTES=16: Eigen types keep the baseline's alignment (AVX would make it 32), the layout that
+    # objects crossing to and from libgranum have (it is part of the ABI stamp). -Bsymbolic-functions: the
+    # variant's own copies of inline and template functions serve its calls, not the baseline copies that libgranum
+    # exports under the same names.
+    target_compile_options(${vtarget} PRIVATE -mavx2 -mno-fma -ffp-contract=off)
+    target_compile_definitions(${vtarget} PRIVATE EIGEN_MAX_ALIGN_BYTES=16)
+    target_link_options(${vtarget} PRIVATE -Wl,-Bsymbolic-functions)
+    if(DEFINED GRANUM_PLUGIN_INSTALL_DIR AND NOT GRANUM_PLUGIN_NO_INSTALL)
+      install(TARGETS ${vtarget} LIBRARY DESTINATION "${GRANUM_PLUGIN_INSTALL_DIR}/isa-${isa}")
+    endif()
+    set_property(GLOBAL APPEND PROPERTY GRANUM_PLUGIN_TARGETS ${vtarget})
+  endforeach()
 endfunction()

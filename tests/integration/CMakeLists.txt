@@ -17,7 +17,8 @@ target_compile_definitions(test_integration PRIVATE
   GRANUM_TEST_DATA_DIR="${GRANUM_TEST_DATA_DIR}"
   GRANUM_SHARED_DIR="${GRANUM_SHARED_DIR}"
   GRANUM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  GRANUM_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  GRANUM_BINARY_DIR="${CMAKE_BINARY_DIR}"
+  GRANUM_ISA_VARIANTS_BUILT=$<BOOL:${GRANUM_ISA_VARIANTS}>)
 catch_discover_tests(test_integration TEST_PREFIX "integration: " PROPERTIES LABELS "integration")
 
 # A contact law built out of tree against the installed Granum, then loaded by a scenario.

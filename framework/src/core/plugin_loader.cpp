@@ -142,7 +142,13 @@ void PluginLoader::add_env_search_dirs() {
   }
 }
 
-std::shared_ptr<const PluginLibrary> PluginLoader::load(const fs::path& file) {
+PluginIsa PluginLoader::isa() {
+  if (!isa_) isa_ = requested_plugin_isa();
+  return *isa_;
+}
+
+std::shared_ptr<const PluginLibrary> PluginLoader::load(const fs::path& requested) {
+  const fs::path file = plugin_isa_variant(requested, isa());
   std::error_code ec;
   const fs::path canon = fs::weakly_canonical(file, ec);
   for (std::size_t i = 0; i < loaded_paths_.size(); ++i)

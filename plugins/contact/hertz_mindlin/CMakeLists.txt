@@ -1,1 +1,1 @@
-granum_add_plugin(contact hertz_mindlin SOURCES plugin.cpp)
+granum_add_plugin(contact hertz_mindlin SOURCES plugin.cpp ISA_VARIANTS avx2)

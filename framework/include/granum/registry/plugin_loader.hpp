@@ -4,10 +4,12 @@
 // object crosses -> call register_all -> require that the registry grew. Libraries stay loaded for the process.
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "granum/registry.hpp"
+#include "granum/registry/plugin_isa.hpp"
 
 namespace granum {
 
@@ -30,7 +32,13 @@ class GRANUM_API PluginLoader {
   // Appends the directories listed in $GRANUM_PLUGIN_PATH (colon separated).
   void add_env_search_dirs();
 
-  // Loads one library file and registers it (no-op if this loader already registered it). Throws PluginError.
+  // Which build of a library load() opens when it has ISA variants (registry/plugin_isa.hpp): set_isa(), else
+  // $GRANUM_ISA, else the widest this CPU runs. Throws PluginError for a bad $GRANUM_ISA.
+  void set_isa(PluginIsa isa) { isa_ = isa; }
+  PluginIsa isa();
+
+  // Loads one library file (its ISA variant when there is one) and registers it (no-op if this loader already
+  // registered it). Throws PluginError.
   std::shared_ptr<const PluginLibrary> load(const std::filesystem::path& file);
   // Makes sure (kind, name) is registered: tries the conventional file granum_<kind>_<name>.so first, then every
   // plugin file in the search path. Returns false when nothing provides it.
@@ -50,6 +58,7 @@ class GRANUM_API PluginLoader {
   std::vector<std::shared_ptr<const PluginLibrary>> loaded_;
   std::vector<std::filesystem::path> loaded_paths_;
   std::vector<std::string> scan_errors_;
+  std::optional<PluginIsa> isa_;
 };
 
 }  // namespace granum
