@@ -71,6 +71,46 @@ endif()
 set_target_properties(granum PROPERTIES OUTPUT_NAME granum VERSION ${PROJECT_VERSION} SOVERSION 0
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
+# A second libgranum whose engine module (the hot loop: contact gathering, reductions, integrators, drum wall) is
+# compiled for AVX2 without FMA (the same bits, as the plugins' isa-avx2 builds), in lib/glibc-hwcaps/x86-64-v3/:
+# the dynamic loader (glibc >= 2.33) opens that copy instead of lib/libgranum.so.0 on a CPU of that level, for the
+# granum executable and everything else linked against libgranum (docs/performance.md has the figures).
+# The other modules go in as their baseline objects, and FIRST: where an inline or template function is compiled in
+# both, the linker keeps the first copy, so the statistics, I/O, ... run exactly the baseline code and only the
+# engine's own functions are AVX2 code.
+if(GRANUM_ISA_VARIANTS)
+  set(variant_objects "")
+  foreach(m ${modules})
+    if(NOT m STREQUAL "granum_engine")
+      list(APPEND variant_objects $<TARGET_OBJECTS:${m}>)
+    endif()
+  endforeach()
+  get_target_property(srcs granum_engine SOURCES)
+  add_library(granum_engine_isa_avx2 OBJECT ${srcs})
+  # The module's dependencies (for their include paths, as system ones), include paths, definitions and options,
+  # then the variant's.
+  foreach(prop LINK_LIBRARIES INCLUDE_DIRECTORIES COMPILE_DEFINITIONS COMPILE_OPTIONS)
+    get_target_property(${prop} granum_engine ${prop})
+    if(NOT ${prop})
+      set(${prop} "")
+    endif()
+  endforeach()
+  target_link_libraries(granum_engine_isa_avx2 PRIVATE ${LINK_LIBRARIES})
+  target_include_directories(granum_engine_isa_avx2 PRIVATE ${INCLUDE_DIRECTORIES})
+  target_compile_definitions(granum_engine_isa_avx2 PRIVATE ${COMPILE_DEFINITIONS} EIGEN_MAX_ALIGN_BYTES=16
+                             GRANUM_ENGINE_ISA="avx2")
+  target_compile_options(granum_engine_isa_avx2 PRIVATE ${COMPILE_OPTIONS} -mavx2 -mno-fma -ffp-contract=off)
+  list(APPEND variant_objects $<TARGET_OBJECTS:granum_engine_isa_avx2>)
+  add_library(granum_isa_avx2 SHARED ${variant_objects})
+  add_dependencies(granum_isa_avx2 ${modules})
+  get_target_property(core_links granum LINK_LIBRARIES)
+  target_link_libraries(granum_isa_avx2 PRIVATE ${core_links})
+  set_target_properties(granum_isa_avx2 PROPERTIES OUTPUT_NAME granum VERSION ${PROJECT_VERSION} SOVERSION 0
+                        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/glibc-hwcaps/x86-64-v3)
+  add_dependencies(granum granum_isa_avx2)  # whatever links libgranum gets both copies built
+  install(TARGETS granum_isa_avx2 LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/glibc-hwcaps/x86-64-v3)
+endif()
+
 file(GLOB cli_sources CONFIGURE_DEPENDS app/*.cpp)
 add_executable(granum_cli ${cli_sources})
 set_target_properties(granum_cli PROPERTIES OUTPUT_NAME granum RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin

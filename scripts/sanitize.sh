@@ -29,16 +29,19 @@ wanted=${GRANUM_ASAN_TARGETS:-}
 # fmt, spdlog, toml++, Catch2) are parsed a few times per target instead of once per file; the instrumented build
 # was the longest part of CI (docs/performance.md, session 8). The Release build of scripts/test.sh stays file by
 # file: it is the one that catches a file missing an #include that a unity batch would hide.
+# GRANUM_ISA_VARIANTS=OFF: the AVX2 copies of the engine and the contact plugins are the same sources as the baseline
+# builds checked here; the Release pass runs them (and checks their bits against the baseline's).
 cxx=${GRANUM_ASAN_CXX:-clang++-14}
 unity=${GRANUM_ASAN_UNITY:-ON}
 if command -v "$cxx" > /dev/null; then
   cmake -S . -B "$build" -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -gline-tables-only" \
         -DGRANUM_BUILD_BENCHMARKS=OFF -DGRANUM_BUILD_TESTS=ON -DCMAKE_UNITY_BUILD="$unity" \
-        -DCMAKE_PROJECT_Granum_INCLUDE="$(pwd)/tests/fuzz/fuzz_hook.cmake" >/dev/null
+        -DGRANUM_ISA_VARIANTS=OFF -DCMAKE_PROJECT_Granum_INCLUDE="$(pwd)/tests/fuzz/fuzz_hook.cmake" >/dev/null
 else
   echo "sanitize.sh: $cxx not found: g++ -fsanitize=address,undefined, no fuzz targets"
   cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
-        -DGRANUM_SANITIZE=ON -DGRANUM_BUILD_BENCHMARKS=OFF -DGRANUM_BUILD_TESTS=ON -DCMAKE_UNITY_BUILD="$unity" >/dev/null
+        -DGRANUM_SANITIZE=ON -DGRANUM_BUILD_BENCHMARKS=OFF -DGRANUM_BUILD_TESTS=ON -DCMAKE_UNITY_BUILD="$unity" \
+        -DGRANUM_ISA_VARIANTS=OFF >/dev/null
 fi
 
 filter=""

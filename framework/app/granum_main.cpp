@@ -12,6 +12,8 @@
 #include "granum/diagnostics.hpp"
 #include "granum/study/study_cli.hpp"
 #include "granum/trace/trace_cli.hpp"
+#include "granum/engine/build_isa.hpp"
+#include "granum/registry/plugin_isa.hpp"
 #include "granum/version.hpp"
 
 namespace {
@@ -64,7 +66,9 @@ int main(int argc, char** argv) {
   const std::string cmd = a.next();
   try {
     if (cmd == "--version" || cmd == "version") {
-      fmt::print("granum {}\nplugin ABI: {}\n", GRANUM_VERSION_STRING, core_abi_tag());
+      fmt::print("granum {}\nplugin ABI: {}\nengine build: {} ({})\nplugin builds: {} where a plugin has ISA variants\n",
+                 GRANUM_VERSION_STRING, core_abi_tag(), engine_isa(), engine_library_path().string(),
+                 to_string(requested_plugin_isa()));
       return cli::kOk;
     }
     if (cmd == "--help" || cmd == "-h" || cmd == "help") {

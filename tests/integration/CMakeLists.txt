@@ -27,6 +27,14 @@ add_test(NAME "integration: out-of-tree plugin built with find_package(Granum) r
 set_tests_properties("integration: out-of-tree plugin built with find_package(Granum) runs a scenario"
                      PROPERTIES LABELS "integration;install" TIMEOUT 600)
 
+# The AVX2 copies of libgranum and the contact plugins give the baseline builds' bits (spheres; clumps + rain).
+add_test(NAME "integration: the AVX2 engine and plugins end scenarios in the baseline builds' state bit for bit"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/engine_isa.sh $<TARGET_FILE:granum_cli>
+                 ${CMAKE_SOURCE_DIR}/tests/data/scenarios/small_drum.toml
+                 ${CMAKE_SOURCE_DIR}/tests/data/scenarios/checkpoint_drum.toml)
+set_tests_properties("integration: the AVX2 engine and plugins end scenarios in the baseline builds' state bit for bit"
+                     PROPERTIES LABELS "integration;isa" TIMEOUT 600)
+
 # A campaign killed with kill -9 resumes without losing or repeating points and matches an uninterrupted one.
 add_test(NAME "integration: campaign killed with kill -9 resumes to the uninterrupted result"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaign_resume.sh $<TARGET_FILE:granum_cli>
