@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "granum/core/malloc_policy.hpp"
+#include "granum/engine/build_isa.hpp"
 #include "granum/engine/integrators.hpp"
 #include "granum/engine/simulation.hpp"
 #include "granum/engine/walls/drum.hpp"
@@ -31,6 +32,8 @@ namespace granum::bench {
 // The contact law as a scenario gets it: the hertz_mindlin plugin (rolling = cdt, its defaults otherwise) from the
 // build tree, through the loader, so its AVX2 build is timed where the CPU has AVX2 (GRANUM_ISA=baseline for the
 // other; registry/plugin_isa.hpp). The library stays loaded for the process; the Owned model keeps it referenced.
+inline std::string contact_law_origin;  // the library file hertz_mindlin_cdt() loaded
+
 inline Owned<ContactModel> hertz_mindlin_cdt() {
   Registry registry;
   PluginLoader loader(registry);
@@ -42,8 +45,16 @@ inline Owned<ContactModel> hertz_mindlin_cdt() {
   for (const ParamSpec& spec : e->params)
     if (!std::holds_alternative<std::monostate>(spec.default_value)) params.set(spec.name, spec.default_value, {});
   params.set("rolling", std::string("cdt"), {});
+  contact_law_origin = e->origin;
   std::fprintf(stderr, "contact law: %s\n", e->origin.c_str());
   return registry.make<ContactModel>(Kind::contact_model, "hertz_mindlin", params, BuildContext{});
+}
+
+// Which builds ran (engine/build_isa.hpp, registry/plugin_isa.hpp), as JSON fields for a benchmark's line.
+inline std::string builds_json() {
+  const bool avx2 = contact_law_origin.find("/isa-avx2/") != std::string::npos;
+  return std::string("\"engine_build\":\"") + engine_isa() + "\",\"contact_build\":\"" + (avx2 ? "avx2" : "baseline") +
+         "\"";
 }
 
 inline long peak_rss_kib() {

@@ -130,9 +130,9 @@ int main(int argc, char** argv) {
       std::printf("JSON {\"bench\":\"drum_spheres\",\"spheres\":%zu,\"drum_length_m\":%.3f,\"threads\":%ld,"
                   "\"steps\":%ld,\"dt\":%.3g,\"seconds\":%.4f,\"sphere_steps_per_s\":%.5e,\"contacts_per_sphere\":%.3f,"
                   "\"rebuilds\":%lld,\"peak_rss_bytes_per_sphere\":%.1f,\"rss_increment_bytes_per_sphere\":%.1f,"
-                  "\"state_hash\":\"%016llx\"}\n",
+                  "\"state_hash\":\"%016llx\",%s}\n",
                   ns, d.length, th, steps, d.dt, el, rate, cps, sim.n_rebuilds() - reb0, bytes_per_sphere,
-                  incr_per_sphere, hash);
+                  incr_per_sphere, hash, builds_json().c_str());
       std::fflush(stdout);
     }
   }

@@ -180,8 +180,9 @@ int main(int argc, char** argv) {
       std::printf("JSON {\"bench\":\"drum_wheat\",\"seeds\":%zu,\"spheres\":%zu,\"threads\":%ld,\"dt\":%.4g,"
                   "\"steps\":%ld,\"seconds\":%.4f,\"sphere_steps_per_s\":%.5e,\"simulated_s_per_hour\":%.3f,"
                   "\"ccd_hours\":%.2f,\"contacts_per_sphere\":%.3f,\"peak_rss_bytes_per_sphere\":%.1f,\"skin_m\":%.4g,"
-                  "\"pairs_per_sphere\":%.3f,\"rebuilds\":%lld}\n",
-                  nb, ns, th, sim.dt(), steps, el, rate, per_hour, ccd_hours, cps, bps, skin, pairs, rebuilds);
+                  "\"pairs_per_sphere\":%.3f,\"rebuilds\":%lld,%s}\n",
+                  nb, ns, th, sim.dt(), steps, el, rate, per_hour, ccd_hours, cps, bps, skin, pairs, rebuilds,
+                  builds_json().c_str());
       std::fflush(stdout);
     }
   }

@@ -57,6 +57,7 @@ for ((r = 1; r <= reps; ++r)); do
     "$drum" --init "$c.dump" --threads "$w" --steps "$steps" > granum.log 2> granum.err
     gr="$(sed -n 's/.*"sphere_steps_per_s":\([0-9.e+-]*\).*/\1/p' granum.log)"
     gc="$(sed -n 's/.*"contacts_per_sphere":\([0-9.]*\).*/\1/p' granum.log)"
+    builds="$(grep -o '"engine_build":"[a-z0-9]*","contact_build":"[a-z0-9]*"' granum.log | tail -1)"
     q="$(python3 -c "print($gr / $lr)")"
     printf "rep %d, %d worker(s): LIGGGHTS %.3e sphere-steps/s (%s s, %s contacts/sphere), Granum %.3e (%s contacts/sphere): %.2fx\n" \
       "$r" "$w" "$lr" "$lt" "${lc:-?}" "$gr" "$gc" "$q"
@@ -72,5 +73,5 @@ for w in 1 2; do
   # the headline is the median of the per-repetition ratios: each pair ran back to back, in the same phase of the machine
   ratio="$(python3 -c "print(f'{$(median "${rate[$w,ratio]}"):.2f}')")"
   printf "median, %d worker(s): LIGGGHTS %.3e, Granum %.3e sphere-steps/s; median of the paired ratios Granum / LIGGGHTS = %s (target >= 2)\n" "$w" "$ml" "$mg" "$ratio"
-  echo "JSON {\"bench\":\"liggghts_side_by_side\",\"spheres\":$n,\"workers\":$w,\"steps\":$steps,\"reps\":$reps,\"liggghts_sphere_steps_per_s\":$ml,\"granum_sphere_steps_per_s\":$mg,\"ratio\":$ratio,\"omp_wait_policy\":\"$OMP_WAIT_POLICY\"}"
+  echo "JSON {\"bench\":\"liggghts_side_by_side\",\"spheres\":$n,\"workers\":$w,\"steps\":$steps,\"reps\":$reps,\"liggghts_sphere_steps_per_s\":$ml,\"granum_sphere_steps_per_s\":$mg,\"ratio\":$ratio,\"omp_wait_policy\":\"$OMP_WAIT_POLICY\"${builds:+,$builds}}"
 done
