@@ -12,10 +12,8 @@
 #include <optional>
 #include <string>
 
-#include "granum/engine/integrators.hpp"
-#include "granum/engine/simulation.hpp"
-#include "granum/engine/walls/drum.hpp"
 #include "granum/registry/plugin_loader.hpp"
+#include "unit/engine/engine_test_helpers.hpp"
 
 using namespace granum;
 namespace fs = std::filesystem;
@@ -51,18 +49,8 @@ void skip() { WARN("skipped: no AVX2 on this CPU, or the build made no ISA varia
 bool have_variant() { return cpu_plugin_isa() == PluginIsa::avx2 && fs::exists(plugin_isa_variant(kHertzMindlin, PluginIsa::avx2)); }
 
 void materials_and_pairs(MaterialTable& m, InteractionTable& t) {
-  Material grain;
-  grain.name = "grain";
-  grain.shear_modulus = 1.13e7;
-  grain.poisson_ratio = 0.22;
-  grain.density = 1370;
-  m.add(grain);
-  Material steel;
-  steel.name = "steel";
-  steel.shear_modulus = 7e10;
-  steel.poisson_ratio = 0.3;
-  steel.density = 7800;
-  m.add(steel);
+  m.add(test::material("grain", 1.13e7, 0.22, 1370));
+  m.add(test::material("steel", 7e10, 0.3, 7800));
   t = InteractionTable(2);
   for (int a = 0; a < 2; ++a)
     for (int b = 0; b < 2; ++b) {
@@ -129,12 +117,7 @@ bool same_bits(const std::vector<Real>& a, const std::vector<Real>& b) {
 std::vector<Real> drum_state(Owned<ContactModel> model) {
   SimulationSetup s;
   materials_and_pairs(s.materials, s.interactions);
-  ShapeLibraryEntry bead;
-  bead.generator = "spheres";
-  bead.material = 0;
-  bead.shape.offsets = {Vec3::Zero()};
-  bead.shape.radii = {1.75e-3};
-  s.shapes = {bead};
+  s.shapes = {test::sphere_class(1.75e-3, 0)};
   s.contact = std::move(model);
   DrumConfig dc;
   dc.inner_diameter = 0.05;
