@@ -10,10 +10,10 @@
 #include "granum/campaign/mpi_context.hpp"
 #include "granum/core/malloc_policy.hpp"
 #include "granum/diagnostics.hpp"
-#include "granum/study/study_cli.hpp"
-#include "granum/trace/trace_cli.hpp"
 #include "granum/engine/build_isa.hpp"
 #include "granum/registry/plugin_isa.hpp"
+#include "granum/study/study_cli.hpp"
+#include "granum/trace/trace_cli.hpp"
 #include "granum/version.hpp"
 
 namespace {

@@ -1,7 +1,8 @@
 #pragma once
 // Which build of a plugin library to load: the baseline (x86-64 SSE2, what runs everywhere) or a copy of the same
 // source built for a wider vector ISA, installed beside it as <dir>/isa-<isa>/<same file name> (granum_add_plugin
-// ... ISA_VARIANTS avx2). This is glibc-hwcaps' idea for dlopen()ed files, which glibc-hwcaps does not cover.
+// ... ISA_VARIANTS avx2). glibc-hwcaps' idea (engine/build_isa.hpp uses glibc-hwcaps itself for libgranum), for
+// plugins, which are opened by their path and so are not looked up in glibc-hwcaps/ subdirectories.
 //
 // Why only AVX2, and why it changes no result: the contact laws' lanes (kernels/lanes.hpp) are 4 doubles, two SSE2
 // registers or one AVX2 register, so an AVX2 build issues half the instructions for the same operations. The
