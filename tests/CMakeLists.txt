@@ -32,7 +32,10 @@ function(granum_unit_test module)
     GRANUM_SHARED_DIR="${GRANUM_SHARED_DIR}"
     GRANUM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     GRANUM_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  catch_discover_tests(test_${module} TEST_PREFIX "${module}: " PROPERTIES LABELS "unit;${module}")
+  # --warn NoTests: a ctest entry whose filter matches no test case fails instead of passing with nothing run (a
+  # ';' in a test name made ctest split it into two such entries: three tests ran nowhere until session 12).
+  catch_discover_tests(test_${module} TEST_PREFIX "${module}: " EXTRA_ARGS --warn NoTests
+                       PROPERTIES LABELS "unit;${module}")
 endfunction()
 
 foreach(m core io geometry analysis output study trace engine scenario campaign)

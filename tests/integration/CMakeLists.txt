@@ -19,7 +19,8 @@ target_compile_definitions(test_integration PRIVATE
   GRANUM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   GRANUM_BINARY_DIR="${CMAKE_BINARY_DIR}"
   GRANUM_ISA_VARIANTS_BUILT=$<BOOL:${GRANUM_ISA_VARIANTS}>)
-catch_discover_tests(test_integration TEST_PREFIX "integration: " PROPERTIES LABELS "integration")
+catch_discover_tests(test_integration TEST_PREFIX "integration: " EXTRA_ARGS --warn NoTests  # see tests/CMakeLists.txt
+                     PROPERTIES LABELS "integration")
 
 # A contact law built out of tree against the installed Granum, then loaded by a scenario.
 add_test(NAME "integration: out-of-tree plugin built with find_package(Granum) runs a scenario"

@@ -116,7 +116,7 @@ TEST_CASE("the valid small drum passes `granum check`", "[scenario]") {
   CHECK(o.code == 0);
 }
 
-TEST_CASE("a derived wall of another type replaces the base's table; of the same type it merges", "[scenario]") {
+TEST_CASE("a derived wall of another type replaces the base's table, of the same type it merges", "[scenario]") {
   // examples/wheat_drum/stl_drum/demo_stl.toml turns demo.toml's analytic [walls.drum] into type = "stl": without
   // the replacement rule the drum's inner_diameter, rpm, ... would be unknown keys of wall/stl.
   const fs::path ex = fs::path(GRANUM_TEST_DATA_DIR) / ".." / ".." / "examples" / "wheat_drum" / "stl_drum";

@@ -46,7 +46,10 @@ struct Loaded {
 // Catch2 2 has no SKIP: say why in the log and pass.
 void skip() { WARN("skipped: no AVX2 on this CPU, or the build made no ISA variants"); }
 
-bool have_variant() { return cpu_plugin_isa() == PluginIsa::avx2 && fs::exists(plugin_isa_variant(kHertzMindlin, PluginIsa::avx2)); }
+// plugin_isa_variant() returns the baseline file itself when there is no variant file.
+bool have_variant() {
+  return cpu_plugin_isa() == PluginIsa::avx2 && plugin_isa_variant(kHertzMindlin, PluginIsa::avx2) != kHertzMindlin;
+}
 
 void materials_and_pairs(MaterialTable& m, InteractionTable& t) {
   m.add(test::material("grain", 1.13e7, 0.22, 1370));
@@ -182,7 +185,7 @@ TEST_CASE("the loader opens the build of a plugin that the ISA asks for", "[load
   CHECK(plugin_isa_variant(linear, PluginIsa::avx2) == linear);
 }
 
-TEST_CASE("GRANUM_ISA chooses the build; a bad value is refused with the accepted ones", "[loader][isa]") {
+TEST_CASE("GRANUM_ISA chooses the build, and a bad value is refused with the accepted ones", "[loader][isa]") {
   {
     ScopedEnv env("GRANUM_ISA", "baseline");
     CHECK(requested_plugin_isa() == PluginIsa::baseline);

@@ -52,7 +52,7 @@ StlTriangles drum_mesh(Real R, Real L, int n) {
 
 }  // namespace
 
-TEST_CASE("STL clearance: exact distances in a cube, either orientation; an open mesh has no inside",
+TEST_CASE("STL clearance: exact distances in a cube, either orientation, and an open mesh has no inside",
           "[engine][stl]") {
   for (bool flip : {false, true}) {
     StlWall w(cube(0.1, flip), 0);

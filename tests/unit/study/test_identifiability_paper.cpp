@@ -75,7 +75,7 @@ PosteriorOptions options() {
 }
 }  // namespace
 
-TEST_CASE("paper 90°: A identified, B not; MCMC agrees with grid quadrature", "[posterior][identifiability][paper]") {
+TEST_CASE("paper 90°: A identified, B not, and MCMC agrees with grid quadrature", "[posterior][identifiability][paper]") {
   const auto s90 = eq15_surrogate();
   CHECK(s90->predict(Eigen::Vector2d(0.3, 0.3)) == Approx(47.5541).margin(5e-4));  // Eq. 15 intercept
   const Observation obs = table1("90");
