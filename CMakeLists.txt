@@ -17,15 +17,15 @@ option(GRANUM_SANITIZE "Build with AddressSanitizer + UBSan" OFF)
 # Binaries then run only on CPUs like this one, and results differ in the last bits from a portable build (FMA
 # contraction); a given build stays bit-for-bit deterministic for any thread count.
 option(GRANUM_NATIVE "Optimise for the build machine's CPU (-march=native)" OFF)
-# Contact-law plugins also built for AVX2 (without FMA: the same bits), loaded instead of the baseline build on CPUs
-# that have it (framework/include/granum/registry/plugin_isa.hpp; +15-20 % on the drum benchmark). A native build is
-# already as wide.
+# AVX2 copies (without FMA: the same bits) of libgranum's engine (lib/glibc-hwcaps/x86-64-v3, taken by the dynamic
+# loader) and of the plugins that ask for them (isa-avx2/, taken by Granum's loader: registry/plugin_isa.hpp), on
+# CPUs that have AVX2: +19-24 % on the drum benchmark (docs/performance.md). A native build is already as wide.
 if(GRANUM_NATIVE OR NOT CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   set(GRANUM_ISA_VARIANTS_DEFAULT OFF)
 else()
   set(GRANUM_ISA_VARIANTS_DEFAULT ON)
 endif()
-option(GRANUM_ISA_VARIANTS "Build AVX2 copies of the plugins that ask for them (ISA_VARIANTS)" ${GRANUM_ISA_VARIANTS_DEFAULT})
+option(GRANUM_ISA_VARIANTS "Build AVX2 copies of the engine and of the plugins that ask for them" ${GRANUM_ISA_VARIANTS_DEFAULT})
 
 include(GNUInstallDirs)
 set(GRANUM_PLUGIN_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/granum/plugins")
@@ -82,6 +82,7 @@ if(GRANUM_NATIVE)
   target_compile_options(granum_warnings INTERFACE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 endif()
 
+include(share/cmake/GranumPlugin.cmake)  # granum_add_plugin(), granum_isa_avx2_flags() (framework/ uses it too)
 add_subdirectory(framework)
 add_subdirectory(plugins)
 

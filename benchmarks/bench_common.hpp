@@ -16,7 +16,6 @@
 #include <sstream>
 #include <string>
 #include <type_traits>
-#include <variant>
 #include <vector>
 
 #include "granum/core/malloc_policy.hpp"
@@ -26,6 +25,7 @@
 #include "granum/engine/walls/drum.hpp"
 #include "granum/registry.hpp"
 #include "granum/registry/plugin_loader.hpp"
+#include "granum/scenario/validate.hpp"
 
 namespace granum::bench {
 
@@ -41,10 +41,9 @@ inline Owned<ContactModel> hertz_mindlin_cdt() {
   if (!loader.ensure(Kind::contact_model, "hertz_mindlin"))
     throw PluginError("no hertz_mindlin plugin in " GRANUM_BUILD_PLUGIN_DIR " (build the plugins first)");
   const RegistryEntry* e = registry.find(Kind::contact_model, "hertz_mindlin");
-  ParamTable params;
-  for (const ParamSpec& spec : e->params)
-    if (!std::holds_alternative<std::monostate>(spec.default_value)) params.set(spec.name, spec.default_value, {});
-  params.set("rolling", std::string("cdt"), {});
+  Diagnostics diags;
+  const ParamTable params = validate_table(toml::table{{"rolling", "cdt"}}, e->params, "contact", diags, nullptr);
+  diags.throw_if_any();
   contact_law_origin = e->origin;
   std::fprintf(stderr, "contact law: %s\n", e->origin.c_str());
   return registry.make<ContactModel>(Kind::contact_model, "hertz_mindlin", params, BuildContext{});

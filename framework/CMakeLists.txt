@@ -97,9 +97,9 @@ if(GRANUM_ISA_VARIANTS)
   endforeach()
   target_link_libraries(granum_engine_isa_avx2 PRIVATE ${LINK_LIBRARIES})
   target_include_directories(granum_engine_isa_avx2 PRIVATE ${INCLUDE_DIRECTORIES})
-  target_compile_definitions(granum_engine_isa_avx2 PRIVATE ${COMPILE_DEFINITIONS} EIGEN_MAX_ALIGN_BYTES=16
-                             GRANUM_ENGINE_ISA="avx2")
-  target_compile_options(granum_engine_isa_avx2 PRIVATE ${COMPILE_OPTIONS} -mavx2 -mno-fma -ffp-contract=off)
+  target_compile_definitions(granum_engine_isa_avx2 PRIVATE ${COMPILE_DEFINITIONS} GRANUM_ENGINE_ISA="avx2")
+  target_compile_options(granum_engine_isa_avx2 PRIVATE ${COMPILE_OPTIONS})
+  granum_isa_avx2_flags(granum_engine_isa_avx2)  # share/cmake/GranumPlugin.cmake
   list(APPEND variant_objects $<TARGET_OBJECTS:granum_engine_isa_avx2>)
   add_library(granum_isa_avx2 SHARED ${variant_objects})
   add_dependencies(granum_isa_avx2 ${modules})

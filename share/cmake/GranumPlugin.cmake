@@ -7,6 +7,17 @@
 # ISA_VARIANTS avx2 (for code that computes over kernels/lanes.hpp lanes, i.e. contact laws) also builds the same
 # sources for AVX2 into isa-avx2/granum_<kind>_<name>.so beside it, which the loader opens instead on CPUs with
 # AVX2 (granum/registry/plugin_isa.hpp). Skipped when GRANUM_ISA_VARIANTS is OFF (a -march=native build).
+# granum_isa_avx2_flags(<target>): compile <target> for AVX2 so that it gives the baseline build's bits (used for
+# the plugins' isa-avx2 builds and for libgranum's engine copy in lib/glibc-hwcaps/x86-64-v3). -mno-fma
+# -ffp-contract=off: no fused multiply-add, so every operation rounds as in the baseline build (with -mfma the
+# bit-for-bit tests, tests/integration/test_plugin_isa.cpp and engine_isa.sh, fail). EIGEN_MAX_ALIGN_BYTES=16:
+# Eigen types keep the baseline's alignment (AVX would make it 32), the layout that objects crossing to and from
+# libgranum have (it is part of the ABI stamp).
+function(granum_isa_avx2_flags target)
+  target_compile_options(${target} PRIVATE -mavx2 -mno-fma -ffp-contract=off)
+  target_compile_definitions(${target} PRIVATE EIGEN_MAX_ALIGN_BYTES=16)
+endfunction()
+
 function(_granum_plugin_module target output_dir)
   if(TARGET granum)
     set(core granum)
@@ -58,14 +69,9 @@ function(granum_add_plugin kind name)
     endif()
     _granum_plugin_module(${vtarget} "${vdir}" ${P_LINK})
     set_target_properties(${vtarget} PROPERTIES OUTPUT_NAME ${target})
-    # -mno-fma -ffp-contract=off: no fused multiply-add, so every operation rounds as in the baseline build and the
-    # results are the same bits (with -mfma the bit-for-bit test in tests/integration/test_plugin_isa.cpp fails).
-    # EIGEN_MAX_ALIGN_BYTES=16: Eigen types keep the baseline's alignment (AVX would make it 32), the layout that
-    # objects crossing to and from libgranum have (it is part of the ABI stamp). -Bsymbolic-functions: the
-    # variant's own copies of inline and template functions serve its calls, not the baseline copies that libgranum
-    # exports under the same names.
-    target_compile_options(${vtarget} PRIVATE -mavx2 -mno-fma -ffp-contract=off)
-    target_compile_definitions(${vtarget} PRIVATE EIGEN_MAX_ALIGN_BYTES=16)
+    granum_isa_avx2_flags(${vtarget})
+    # The variant's own copies of inline and template functions serve its calls, not the baseline copies that
+    # libgranum exports under the same names.
     target_link_options(${vtarget} PRIVATE -Wl,-Bsymbolic-functions)
     if(DEFINED GRANUM_PLUGIN_INSTALL_DIR AND NOT GRANUM_PLUGIN_NO_INSTALL)
       install(TARGETS ${vtarget} LIBRARY DESTINATION "${GRANUM_PLUGIN_INSTALL_DIR}/isa-${isa}")

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "granum/registry/plugin_loader.hpp"
+#include "granum/scenario/validate.hpp"
 #include "unit/engine/engine_test_helpers.hpp"
 
 using namespace granum;
@@ -35,10 +36,9 @@ struct Loaded {
   Owned<ContactModel> make(const std::string& name, const std::string& rolling) const {
     const RegistryEntry* e = registry.find(Kind::contact_model, name);
     REQUIRE(e != nullptr);
-    ParamTable p;
-    for (const ParamSpec& s : e->params)
-      if (!std::holds_alternative<std::monostate>(s.default_value)) p.set(s.name, s.default_value, {});
-    if (!rolling.empty()) p.set("rolling", rolling, {});
+    Diagnostics diags;
+    const ParamTable p = validate_table(toml::table{{"rolling", rolling}}, e->params, "contact", diags, nullptr);
+    REQUIRE(diags.empty());
     return registry.make<ContactModel>(Kind::contact_model, name, p, BuildContext{});
   }
 };
