@@ -7,6 +7,10 @@ foreach(bench drum_spheres drum_wheat)
   target_compile_definitions(${bench} PRIVATE GRANUM_BUILD_PLUGIN_DIR="${GRANUM_BUILD_PLUGIN_DIR}")
   add_dependencies(${bench} ${plugin_targets})
 endforeach()
+# drum_wheat pours its bed with the granum program and reads the scenario files of the source tree
+target_compile_definitions(drum_wheat PRIVATE GRANUM_EXE="$<TARGET_FILE:granum_cli>" GRANUM_BINARY_DIR="${CMAKE_BINARY_DIR}"
+                           GRANUM_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GRANUM_SOURCE_SHARE_DIR="${CMAKE_SOURCE_DIR}/share")
+add_dependencies(drum_wheat granum_cli)
 add_executable(core_latency core_latency.cpp)  # the machine's core-to-core cache-line latency (docs/performance.md)
 find_package(Threads REQUIRED)
 target_link_libraries(core_latency PRIVATE Threads::Threads)

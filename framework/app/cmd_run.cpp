@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "cli_common.hpp"
@@ -17,6 +18,7 @@
 #include "granum/engine/simulation.hpp"
 #include "granum/version.hpp"
 #include "granum/scenario/builder.hpp"
+#include "granum/scenario/warm_start.hpp"
 
 namespace granum::cli {
 
@@ -26,7 +28,7 @@ namespace {
 
 void run_usage() {
   fmt::print(stderr,
-             "usage: granum run SCENARIO [--set key=value]... [--output DIR] [--force] [--threads N]\n"
+             "usage: granum run SCENARIO [--set key=value]... [--bed BED] [--output DIR] [--force] [--threads N]\n"
              "       granum run --restart CHECKPOINT [--output DIR] [--force] [--threads N]\n"
              "       granum check SCENARIO [--set key=value]...\n");
 }
@@ -35,40 +37,6 @@ std::string fmt_duration(double s) {
   if (!(s >= 0) || s > 1e8) return "?";
   const long t = static_cast<long>(s + 0.5);
   return t >= 3600 ? fmt::format("{}h{:02}m", t / 3600, (t / 60) % 60) : fmt::format("{}m{:02}s", t / 60, t % 60);
-}
-
-SimulationSetup make_setup(const Scenario& sc, BuiltScenario& built) {
-  SimulationSetup setup;
-  setup.materials = sc.materials;
-  setup.interactions = sc.interactions;
-  setup.shapes = std::move(built.shapes);
-  setup.contact = std::move(built.contact);
-  setup.walls = std::move(built.walls);
-  setup.wall_names = std::move(built.wall_names);
-  setup.integrator = std::move(built.integrator);
-  setup.observers = std::move(built.observers);
-  setup.observer_names = std::move(built.observer_names);
-  setup.inserters = std::move(built.inserters);
-  setup.inserter_names = std::move(built.inserter_names);
-  if (sc.dt.rayleigh) {
-    setup.dt_rayleigh_fraction = sc.dt.value;
-  } else {
-    setup.dt = sc.dt.value;
-  }
-  setup.duration = sc.simulation.real("duration");
-  setup.gravity = sc.simulation.vec3("gravity");
-  setup.seed = static_cast<std::uint64_t>(sc.simulation.integer("seed"));
-  setup.threads = static_cast<int>(sc.simulation.integer("threads"));
-  setup.skin = sc.simulation.real("skin");
-  setup.cell_size = sc.simulation.real("cell_size");
-  setup.reorder_every = static_cast<int>(sc.simulation.integer("reorder_every"));
-  setup.progress_interval_s = sc.simulation.real("progress_interval");
-  setup.checks.every = sc.checks.integer("every");
-  setup.checks.max_overlap_fraction = sc.checks.real("max_overlap_fraction");
-  setup.checks.energy_jump = sc.checks.real("energy_jump");
-  setup.checks.domain_margin = sc.checks.real("domain_margin");
-  setup.checkpoint_interval = sc.checkpoint.real("interval");
-  return setup;
 }
 
 // The resolved scenario without comment lines (they name the file as typed, which may differ on restart).
@@ -107,6 +75,22 @@ struct CheckpointWriter {
   }
 };
 
+// RUN/bed.gck: a checkpoint of the poured bed, for warm starts (granum/engine/bed.hpp).
+void save_bed(const fs::path& out_dir, const std::string& scenario, const std::vector<Override>& overrides,
+              const Scenario& sc, const Simulation& sim, spdlog::logger& log) {
+  CheckpointHeader h;
+  h.granum_version = GRANUM_VERSION_STRING;
+  h.run_dir = fs::absolute(out_dir).lexically_normal().string();
+  h.scenario = fs::absolute(scenario).lexically_normal().string();
+  for (const auto& o : overrides) h.overrides.push_back(o.key + "=" + o.value);
+  h.resolved_scenario = sc.resolved_toml();
+  h.step = sim.step_count();
+  h.time = sim.time();
+  write_checkpoint(out_dir / "bed.gck", h, sim);
+  log.info("bed for warm starts: {} (t = {:.4f} s, {} bodies)", (out_dir / "bed.gck").string(), sim.time(),
+           sim.state().bodies.size());
+}
+
 }  // namespace
 
 int cmd_run(Args& a, bool check_only, spdlog::logger& log) {
@@ -125,6 +109,10 @@ int cmd_run(Args& a, bool check_only, spdlog::logger& log) {
       overrides.push_back(parse_override(value("--set")));
     } else if (s.rfind("--set=", 0) == 0) {
       overrides.push_back(parse_override(s.substr(6)));
+    } else if (s == "--bed" && !check_only) {
+      // the same as --set start.bed="BED", as an absolute path (a --set path is relative to the scenario)
+      const std::string bed = fs::absolute(value("--bed")).lexically_normal().string();
+      overrides.push_back({"start.bed", nlohmann::json(bed).dump()});
     } else if (s == "--output" || s == "-o") {
       output = value("--output");
     } else if (s == "--restart" && !check_only) {
@@ -182,7 +170,11 @@ int cmd_run(Args& a, bool check_only, spdlog::logger& log) {
                restart, scenario, (fs::path(ck.header.run_dir) / "scenario.resolved.toml").string());
     return kBadInput;
   }
+  const std::optional<Bed> bed = load_scenario_bed(sc);  // before anything is written: a bad bed is bad input
   BuiltScenario built = build_scenario(sc, *rt, &log);
+  if (bed)
+    if (const std::string why = bed_shape_mismatch(*bed, built.shapes); !why.empty())
+      sc.start.fail("bed", bed->file.string() + ": " + why);
 
   fs::path out_dir;
   if (!check_only) {
@@ -200,8 +192,12 @@ int cmd_run(Args& a, bool check_only, spdlog::logger& log) {
     }
   }
 
-  SimulationSetup setup = make_setup(sc, built);
+  SimulationSetup setup = make_simulation_setup(sc, built);
   if (threads >= 0) setup.threads = threads;
+  if (bed) {  // the bodies come from the bed; a restart of a warm-started run is built the same way
+    setup.inserters.clear();
+    setup.inserter_names.clear();
+  }
 
   if (check_only) {
     setup.log = &log;
@@ -269,11 +265,32 @@ int cmd_run(Args& a, bool check_only, spdlog::logger& log) {
         return kBadInput;
       }
     }
+    if (bed && restart.empty()) {
+      try {
+        sim.start_from_bed(*bed, sc.start.real("settle"));
+      } catch (const CheckpointError& e) {
+        sc.start.fail("bed", bed->file.string() + ": " + e.what());
+      }
+      log.info("warm start from {} (t = {:.4f} s, {} bodies, {} spheres; contact history dropped); settling {:g} s "
+               "with this scenario's parameters",
+               bed->file.string(), bed->time, sim.state().bodies.size(), sim.state().spheres.size(),
+               sc.start.real("settle"));
+    }
     sim.insert_initial();
-    if (restart.empty() || ck.header.step == 0)
-      log.info("inserted {} bodies ({} spheres) at t = {:.3f} s", sim.state().bodies.size(),
-               sim.state().spheres.size(), sim.time());
+    if (!bed && (restart.empty() || ck.header.step == 0))
+      log.info("{} {} bodies ({} spheres) at t = {:.3f} s{}", sim.pouring() ? "so far" : "inserted",
+               sim.state().bodies.size(), sim.state().spheres.size(), sim.time(),
+               sim.pouring() ? "; the pour goes on into the run" : "");
+    // the bed is written once the pour is over: after settling, or at the end of the run when pouring went on
+    const bool bed_now = sc.start.boolean("save_bed") && restart.empty() && !sim.pouring() && sim.step_count() > 0;
+    if (bed_now) save_bed(out_dir, scenario, overrides, sc, sim, log);
     sim.run();
+    if (sc.start.boolean("save_bed") && !bed_now && (restart.empty() || !fs::exists(out_dir / "bed.gck"))) {
+      if (sim.pouring())
+        log.warn("start.save_bed: the pour is not finished at the end of the run; no bed written");
+      else
+        save_bed(out_dir, scenario, overrides, sc, sim, log);
+    }
   } catch (const SimulationError& e) {
     if (tty) fmt::print(stderr, "\n");
     log.error("simulation failed: {}", e.what());
@@ -295,6 +312,10 @@ int cmd_run(Args& a, bool check_only, spdlog::logger& log) {
   res["spheres"] = sim.state().spheres.size();
   res["state_digest"] = fmt::format("{:016x}", sim.state_digest());
   if (!restart.empty()) res["restarted_from"] = restart;
+  if (bed) {
+    res["warm_start"] = {{"bed", bed->file.string()}, {"bed_time_s", bed->time},
+                         {"settle_s", sc.start.real("settle")}};
+  }
   nlohmann::json named = nlohmann::json::object();
   for (const auto& [k, v] : sim.results()) named[k] = v;
   res["results"] = named;

@@ -10,9 +10,10 @@
 #include "granum/version.hpp"
 
 // Bump on ANY change to granum/api/, params.hpp, plugin.hpp or the kernel headers' data layouts.
-#define GRANUM_ABI_VERSION 6  // 2: Observer/Inserter save_state/load_state; 3: ContactOut::energy; 4: Integrator ranges;
+#define GRANUM_ABI_VERSION 7  // 2: Observer/Inserter save_state/load_state; 3: ContactOut::energy; 4: Integrator ranges;
                                // 5: ContactBatch in blocks (ContactInBlock / ContactOutBlock);
                                // 6: ContactBatch::overwrite, ContactModelInfo::overwrites_outputs
+                               // 7: Observer::run_need (duration = "auto")
 
 #define GRANUM_ABI_STR2(x) #x
 #define GRANUM_ABI_STR(x) GRANUM_ABI_STR2(x)

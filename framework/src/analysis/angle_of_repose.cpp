@@ -6,9 +6,17 @@
 #include <limits>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
 #include "granum/analysis/line_fit.hpp"
 
 namespace granum {
+
+namespace {
+std::string fmt_count(const char* what, std::size_t in_band, std::size_t dense) {
+  return fmt::format("{} ({} of {} profile points lay in the shell band)", what, in_band, dense);
+}
+}  // namespace
 
 CrossSectionAxes cross_section_axes(const DrumFrame& f) {
   if (!(f.axis.norm() > 0) || !(f.gravity.norm() > 0))
@@ -88,14 +96,31 @@ AorResult measure_angle_of_repose(std::span<const Vec3> centres, std::span<const
     }
   }
   for (std::size_t b = 0; b < nb; ++b)
-    if (cover[b] > 0) res.profile.push_back({xmin + (static_cast<Real>(b) + 0.5) * bin, top[b], cover[b], false});
+    if (cover[b] > 0) res.profile.push_back({xmin + (static_cast<Real>(b) + 0.5) * bin, top[b], cover[b], false, ProfilePoint::Drop::none});
 
-  // 3. Keep bins with enough particles, then trim each end of the profile (the bed meets the shell there).
+  // 3. Keep bins with enough particles and outside the shell band, then trim each end of what is left.
+  const Real band = frame.radius > 0 ? (opt.shell_band > 0 ? opt.shell_band : 2 * r_max) : 0;
+  res.shell_band = band;
   std::vector<std::size_t> cand;
-  for (std::size_t i = 0; i < res.profile.size(); ++i)
-    if (res.profile[i].count >= opt.min_particles_per_bin) cand.push_back(i);
+  std::size_t dense = 0, in_band = 0;
+  for (std::size_t i = 0; i < res.profile.size(); ++i) {
+    ProfilePoint& p = res.profile[i];
+    if (p.count < opt.min_particles_per_bin) {
+      p.drop = ProfilePoint::Drop::sparse;
+      continue;
+    }
+    ++dense;
+    if (band > 0 && std::hypot(p.x, p.y) > frame.radius - band) {
+      p.drop = ProfilePoint::Drop::shell_band;
+      ++in_band;
+      continue;
+    }
+    cand.push_back(i);
+  }
+  res.shell_share = dense ? static_cast<Real>(in_band) / static_cast<Real>(dense) : 0;
   if (cand.size() < 3) {
-    res.message = "fewer than 3 profile bins with enough particles";
+    res.message = in_band > 0 ? fmt_count("fewer than 3 profile bins off the shell band", in_band, dense)
+                              : std::string("fewer than 3 profile bins with enough particles");
     return res;
   }
   const Real x0 = res.profile[cand.front()].x, x1 = res.profile[cand.back()].x;
@@ -103,6 +128,7 @@ AorResult measure_angle_of_repose(std::span<const Vec3> centres, std::span<const
   std::vector<std::size_t> used;
   for (std::size_t i : cand)
     if (res.profile[i].x >= x0 + cut && res.profile[i].x <= x1 - cut) used.push_back(i);
+    else res.profile[i].drop = ProfilePoint::Drop::trimmed;
 
   // 4. Least squares, with optional rejection of stray points (a saltating particle above the bed).
   LineFit fit;
@@ -129,10 +155,14 @@ AorResult measure_angle_of_repose(std::span<const Vec3> centres, std::span<const
     std::vector<std::size_t> keep;
     for (std::size_t k = 0; k < used.size(); ++k)
       if (absres[k] <= opt.outlier_sigma * sigma) keep.push_back(used[k]);
+      else res.profile[used[k]].drop = ProfilePoint::Drop::outlier;
     if (keep.size() == used.size()) break;
     used = std::move(keep);
   }
-  for (std::size_t i : used) res.profile[i].used = true;
+  for (std::size_t i : used) {
+    res.profile[i].used = true;
+    res.profile[i].drop = ProfilePoint::Drop::none;
+  }
   res.points_used = used.size();
   res.fit_x_min = res.profile[used.front()].x;
   res.fit_x_max = res.profile[used.back()].x;
@@ -140,6 +170,21 @@ AorResult measure_angle_of_repose(std::span<const Vec3> centres, std::span<const
   res.intercept = fit.intercept;
   res.r_squared = fit.r_squared;
   res.angle_deg = std::atan(std::abs(fit.slope)) * kDegPerRad;
+  res.fitted = true;
+  // 5. Does the fit measure the pile? Its points must span enough of the line's chord across the drum circle.
+  const Real along = std::sqrt(1 + fit.slope * fit.slope);
+  res.usable_chord = (res.fit_x_max - res.fit_x_min) * along;
+  if (frame.radius > 0) {
+    const Real d = std::abs(fit.intercept) / along;  // distance of the line from the drum centre
+    res.chord_length = d < frame.radius ? 2 * std::sqrt(frame.radius * frame.radius - d * d) : 0;
+    res.chord_fraction = res.chord_length > 0 ? res.usable_chord / res.chord_length : 0;
+    if (opt.min_chord_fraction > 0 && res.chord_fraction < opt.min_chord_fraction) {
+      res.message = fmt::format("the fitted points span {:.0f} % of the chord (< {:.0f} %): {:.0f} % of the profile "
+                                "lay in the shell band",
+                                100 * res.chord_fraction, 100 * opt.min_chord_fraction, 100 * res.shell_share);
+      return res;
+    }
+  }
   res.ok = true;
   return res;
 }

@@ -1,6 +1,7 @@
 // Checkpoint file format (see granum/engine/checkpoint.hpp). The CRC covers the whole file, so truncation, a flipped
 // bit or a file that is not a checkpoint at all are all refused before a single state value is used.
 #include "granum/engine/checkpoint.hpp"
+#include "granum/engine/bed.hpp"
 
 #include <boost/crc.hpp>
 #include <fmt/format.h>
@@ -51,7 +52,9 @@ void write_checkpoint(const std::filesystem::path& file, const CheckpointHeader&
   write_file_atomically(file, bytes);
 }
 
-CheckpointFile read_checkpoint(const std::filesystem::path& file) {
+namespace {
+
+CheckpointFile read_checkpoint_file(const std::filesystem::path& file, bool same_version) {
   const std::string name = file.string();
   std::ifstream in(file, std::ios::binary);
   if (!in) throw CheckpointError(fmt::format("{}: cannot open the checkpoint file", name));
@@ -91,10 +94,27 @@ CheckpointFile read_checkpoint(const std::filesystem::path& file) {
   } catch (const CheckpointError& e) {
     throw fail(std::string("malformed checkpoint: ") + e.what());
   }
-  if (out.header.granum_version != GRANUM_VERSION_STRING)
+  if (same_version && out.header.granum_version != GRANUM_VERSION_STRING)
     throw fail(fmt::format("checkpoint written by Granum {}, this is Granum {}: restart it with that version",
                            out.header.granum_version, GRANUM_VERSION_STRING));
   return out;
+}
+
+}  // namespace
+
+CheckpointFile read_checkpoint(const std::filesystem::path& file) { return read_checkpoint_file(file, true); }
+
+Bed read_bed(const std::filesystem::path& file) {
+  CheckpointFile ck = read_checkpoint_file(file, false);
+  Bed bed;
+  try {
+    bed = Simulation::parse_bed(ck.state);
+  } catch (const CheckpointError& e) {
+    throw CheckpointError(fmt::format("{}: not a usable bed: {}", file.string(), e.what()));
+  }
+  bed.file = file;
+  bed.resolved_scenario = std::move(ck.header.resolved_scenario);
+  return bed;
 }
 
 }  // namespace granum

@@ -1178,17 +1178,22 @@ void Simulation::insert_initial() {
       m.settle_e = std::max(m.settle_e, ins->settle_energy_per_body());
       settle_t = std::max(settle_t, ins->max_settle_time());
     }
-    if (m.s.log) m.s.log->info("inserted {} bodies ({} spheres)", m.st.bodies.size(), m.st.spheres.size());
+    if (m.s.log && !pouring()) m.s.log->info("inserted {} bodies ({} spheres)", m.st.bodies.size(), m.st.spheres.size());
     m.settle_t_end = m.time + (settle_t > 0 ? settle_t : std::numeric_limits<Real>::infinity());
     m.settle_k = 0;
     m.phase = 1;
     m.define_domain();
   }
-  if (m.settle_e <= 0 || m.st.bodies.size() == 0) {
+  // settle_e: > 0 settle until the kinetic energy per body is below it (or the time limit); 0 no settling;
+  // < 0 settle for a fixed time (a warm start from a bed: start_from_bed)
+  if (m.settle_e == 0 || m.st.bodies.size() == 0) {
     m.phase = 2;
     return;
   }
   const long long check = std::max<long long>(1, static_cast<long long>(1e-3 / m.dt));
+  const auto wall0 = std::chrono::steady_clock::now();
+  auto last_report = wall0;
+  const long long step0 = m.step;
   for (;;) {
     // up to the next energy check, checkpoint or the time limit, whichever comes first (steps() runs them in one
     // parallel region where nothing else is due)
@@ -1206,12 +1211,26 @@ void Simulation::insert_initial() {
     }
     steps(q);
     m.settle_k += q;
+    if (m.s.log) {  // progress of a long pour and settling, as run() reports its own
+      const auto now = std::chrono::steady_clock::now();
+      if (std::chrono::duration<double>(now - last_report).count() >= m.s.progress_interval_s) {
+        last_report = now;
+        const double el = std::chrono::duration<double>(now - wall0).count();
+        const double rate = el > 0 ? static_cast<double>(m.step - step0) / el : 0;
+        const bool limit = std::isfinite(m.settle_t_end);
+        m.s.log->info("{}: t = {:.3f}{} s, {} bodies, {:.0f} steps/s, {} contacts{}", pouring() ? "pouring" : "settling",
+                      m.time, limit ? fmt::format(" / {:.3f}", m.settle_t_end) : std::string(), m.st.bodies.size(),
+                      rate, m.n_pp + m.n_pw,
+                      limit && rate > 0 ? fmt::format(", at most {:.0f} s left", (m.settle_t_end - m.time) / m.dt / rate)
+                                        : std::string());
+      }
+    }
     if (m.settle_k % check == 0) {
       const Energies e = energies();
       if (e.total() / static_cast<Real>(m.st.bodies.size()) < m.settle_e) break;
     }
     if (m.time >= m.settle_t_end) {
-      if (m.s.log)
+      if (m.s.log && m.settle_e > 0)
         m.s.log->warn("settling stopped at max_settle_time (t = {:.3g} s) before reaching {:.3g} J per body", m.time,
                       m.settle_e);
       break;
@@ -1220,6 +1239,16 @@ void Simulation::insert_initial() {
   }
   m.phase = 2;
   if (m.s.log) m.s.log->info("settled after {} steps, t = {:.4g} s", m.settle_k, m.time);
+}
+
+bool Simulation::Impl::observers_done() const {
+  bool any_done = false;
+  for (const auto& o : s.observers) {
+    const Observer::RunNeed need = o->run_need();
+    if (need == Observer::RunNeed::more) return false;
+    any_done = any_done || need == Observer::RunNeed::done;
+  }
+  return any_done;
 }
 
 void Simulation::run() {
@@ -1233,6 +1262,11 @@ void Simulation::run() {
     m.run_steps = static_cast<long long>(std::llround(m.s.duration / m.dt));
     for (auto& o : m.s.observers) o->on_start(view());
     m.phase = 3;
+    if (m.s.stop_when_observed && m.s.log &&
+        std::none_of(m.s.observers.begin(), m.s.observers.end(),
+                     [](const auto& o) { return o->run_need() != Observer::RunNeed::none; }))
+      m.s.log->warn("duration = auto, but no observer decides when the run ends (an aor observer does): running "
+                    "max_duration = {:g} s", m.s.duration);
   }
   const long long n_steps = m.run_steps;
   const Real t_end = m.time + static_cast<Real>(m.run_start_step + n_steps - m.step) * m.dt;
@@ -1249,8 +1283,19 @@ void Simulation::run() {
     n = std::min(n, m.steps_to_checkpoint());
     steps(n);
     k += n - 1;
+    bool observed = false;
     for (std::size_t q = 0; q < m.s.observers.size(); ++q)
-      if (every[q] > 0 && m.step % every[q] == 0) m.s.observers[q]->on_step(view());
+      if (every[q] > 0 && m.step % every[q] == 0) {
+        m.s.observers[q]->on_step(view());
+        observed = true;
+      }
+    if (observed && m.s.stop_when_observed && m.observers_done()) {
+      if (m.s.log)
+        m.s.log->info("duration = auto: every measurement is taken at t = {:.4f} s; the run ends here ({:.3g} s "
+                      "before its maximum)", m.time, static_cast<Real>(n_steps - k - 1) * m.dt);
+      m.run_steps = k + 1;  // a checkpoint or restart after this point sees the run as complete
+      break;
+    }
     if (k + 1 < n_steps) m.maybe_checkpoint(*this);
     if ((k & 63) == 63 || k + 1 == n_steps) {
       const auto now = std::chrono::steady_clock::now();
@@ -1274,6 +1319,12 @@ void Simulation::run() {
   }
   for (auto& o : m.s.observers) o->on_finish(view());
   m.phase = 4;
+}
+
+bool Simulation::pouring() const {
+  for (const auto& ins : p_->s.inserters)
+    if (ins->active(p_->time)) return true;
+  return false;
 }
 
 std::map<std::string, Real> Simulation::results() const {

@@ -271,6 +271,10 @@ struct Simulation::Impl {
   void define_domain();                  // bounding box of the walls and the bed for the domain check
   void maybe_check(bool force) const;    // the health check when due (or forced), throws SimulationError
   void maybe_checkpoint(const Simulation& self) const;
+  // duration = "auto": some observer is done and none needs more steps
+  bool observers_done() const;
+  // The engine section, bodies and spheres of a saved state (load_state, parse_bed).
+  void read_bodies_part(ByteReader& r, Real& saved_dt, std::uint64_t& saved_shapes, std::int32_t& saved_history);
   void process_chunk(std::size_t chunk_id, Scratch& sc, const StepContext& ctx, Real& energy);
   bool overwrite_outputs = false;  // the contact model sets its outputs (ContactBatch::overwrite): not cleared
   std::vector<Real> chunk_energy;        // elastic energy per contact chunk of the last force evaluation

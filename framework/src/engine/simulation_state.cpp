@@ -138,14 +138,14 @@ void Simulation::save_state(ByteWriter& w) const {
   w.section("end");
 }
 
-void Simulation::load_state(ByteReader& r) {
-  Impl& m = *p_;
+// The engine section, the bodies and the spheres: what load_state and parse_bed both read, in save_state's order.
+void Simulation::Impl::read_bodies_part(ByteReader& r, Real& saved_dt, std::uint64_t& saved_shapes,
+                                        std::int32_t& saved_history) {
+  Impl& m = *this;
   r.section("engine");
   r.get(m.step);
   r.get(m.time);
-  const Real dt = r.get<Real>();
-  if (dt != m.dt)
-    throw CheckpointError(fmt::format("checkpoint time step {:.17g} s differs from the scenario's {:.17g} s", dt, m.dt));
+  saved_dt = r.get<Real>();
   r.get(m.phase);
   require(m.phase >= 0 && m.phase <= 4, "run phase");
   r.get(m.settle_k);
@@ -163,10 +163,8 @@ void Simulation::load_state(ByteReader& r) {
   r.get(m.ke_last);
   r.get(m.ke_last_step);
   r.get(m.elastic_energy);
-  if (r.get<std::uint64_t>() != m.s.shapes.size())
-    throw CheckpointError("checkpoint was written for a scenario with a different number of shape classes");
-  if (r.get<std::int32_t>() != m.H)
-    throw CheckpointError("checkpoint was written with a contact model keeping a different amount of history");
+  saved_shapes = r.get<std::uint64_t>();
+  saved_history = r.get<std::int32_t>();
   auto& b = m.st.bodies;
   r.section("bodies");
   b.for_each_array([&](auto& a) { r.get(a); });
@@ -191,11 +189,28 @@ void Simulation::load_state(ByteReader& r) {
   require(m.lone.size() == ns && m.ccount.size() == ns && m.x_build.size() == ns, "sphere arrays");
   Index next = 0;
   for (std::size_t k = 0; k < nb; ++k) {
-    require(b.shape[k] >= 0 && static_cast<std::size_t>(b.shape[k]) < m.s.shapes.size(), "body shape class");
+    require(b.shape[k] >= 0 && static_cast<std::uint64_t>(b.shape[k]) < saved_shapes, "body shape class");
     require(b.first_sphere[k] == next && b.n_spheres[k] > 0, "body sphere ranges");
     next += b.n_spheres[k];
   }
   require(static_cast<std::size_t>(next) == ns, "body sphere ranges");
+}
+
+void Simulation::load_state(ByteReader& r) {
+  Impl& m = *p_;
+  Real dt = 0;
+  std::uint64_t n_shapes = 0;
+  std::int32_t history = 0;
+  m.read_bodies_part(r, dt, n_shapes, history);
+  if (dt != m.dt)
+    throw CheckpointError(fmt::format("checkpoint time step {:.17g} s differs from the scenario's {:.17g} s", dt, m.dt));
+  if (n_shapes != m.s.shapes.size())
+    throw CheckpointError("checkpoint was written for a scenario with a different number of shape classes");
+  if (history != m.H)
+    throw CheckpointError("checkpoint was written with a contact model keeping a different amount of history");
+  const auto& b = m.st.bodies;
+  const auto& sp = m.st.spheres;
+  const std::size_t nb = b.x.size(), ns = sp.x.size();
   for (std::size_t i = 0; i < ns; ++i)
     require(sp.body[i] >= 0 && static_cast<std::size_t>(sp.body[i]) < nb && sp.material[i] >= 0 &&
                 sp.material[i] < m.nm,
@@ -275,6 +290,77 @@ void Simulation::load_state(ByteReader& r) {
   load_plugins(r, m.s.observers, m.s.observer_names, "observer", m.view);
   r.section("end");
   if (!r.at_end()) throw CheckpointError("checkpoint has trailing bytes after its state");
+}
+
+Bed Simulation::parse_bed(std::string_view state) {
+  ByteReader r(state);
+  Impl m;  // scratch: only the bodies' part of the state is read into it
+  Real dt = 0;
+  std::uint64_t n_shapes = 0;
+  std::int32_t history = 0;
+  m.read_bodies_part(r, dt, n_shapes, history);
+  require(m.phase >= 1, "the saved run had inserted nothing yet");
+  Bed bed;
+  bed.step = m.step;
+  bed.time = m.time;
+  bed.phase = m.phase;
+  bed.shape_classes = static_cast<std::size_t>(n_shapes);
+  // Bodies in id order: the order they were added in, whatever renumbering the saved run did since.
+  const auto& b = m.st.bodies;
+  const std::size_t nb = b.x.size();
+  std::vector<std::size_t> by_id(nb);
+  for (std::size_t k = 0; k < nb; ++k) by_id[static_cast<std::size_t>(b.id[k])] = k;
+  for (std::size_t id = 0; id < nb; ++id) {
+    const std::size_t k = by_id[id];
+    bed.shape.push_back(b.shape[k]);
+    bed.x.push_back(b.x[k]);
+    bed.q.push_back(b.q[k]);
+    bed.v.push_back(b.v[k]);
+    bed.L.push_back(b.L[k]);
+    bed.omega.push_back(b.omega[k]);
+    for (Index s = 0; s < b.n_spheres[k]; ++s)
+      bed.sphere_radius.push_back(m.st.spheres.radius[static_cast<std::size_t>(b.first_sphere[k] + s)]);
+  }
+  return bed;
+}
+
+void Simulation::start_from_bed(const Bed& bed, Real settle_time) {
+  Impl& m = *p_;
+  if (m.phase != 0 || m.st.bodies.size() != 0)
+    throw CheckpointError("a bed can only start a simulation that holds no bodies yet");
+  if (bed.shape_classes != m.s.shapes.size())
+    throw CheckpointError(fmt::format("the bed has {} shape classes, the scenario {}: the shape catalogue differs",
+                                      bed.shape_classes, m.s.shapes.size()));
+  for (std::size_t k = 0; k < bed.bodies(); ++k) {
+    add_body(bed.shape[k], bed.x[k], bed.q[k], bed.v[k]);
+    auto& bb = m.st.bodies;
+    bb.q[k] = bed.q[k];  // as saved (add_body normalises: the same to rounding, but keep the bits)
+    bb.L[k] = bed.L[k];
+    bb.omega[k] = bed.omega[k];
+  }
+  const auto& sp = m.st.spheres;
+  if (sp.radius.size() != bed.sphere_radius.size())
+    throw CheckpointError(fmt::format("the bed has {} spheres, the scenario's shapes give {}: the shape catalogue "
+                                      "differs", bed.sphere_radius.size(), sp.radius.size()));
+  for (std::size_t i = 0; i < sp.radius.size(); ++i)
+    if (sp.radius[i] != bed.sphere_radius[i])
+      throw CheckpointError(fmt::format("sphere {} has radius {:.6g} m in the bed and {:.6g} m in the scenario: the "
+                                        "shape catalogue differs", i, bed.sphere_radius[i], sp.radius[i]));
+  m.update_spheres();
+  m.step = bed.step;
+  m.time = bed.time;
+  for (auto& w : m.s.walls) w->set_time(m.time);
+  m.s.inserters.clear();
+  m.s.inserter_names.clear();
+  m.define_domain();
+  // settle by time only: a negative energy target is never reached (insert_initial)
+  m.settle_e = settle_time > 0 ? Real(-1) : Real(0);
+  m.settle_t_end = m.time + settle_time;
+  m.settle_k = 0;
+  m.phase = 1;
+  m.need_rebuild = true;
+  m.forces_valid = false;
+  m.fill_view();
 }
 
 std::map<std::string, std::size_t> Simulation::memory_bytes() const {

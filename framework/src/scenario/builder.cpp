@@ -5,6 +5,7 @@
 #include <set>
 
 #include "granum/engine/composite_contact_model.hpp"
+#include "granum/engine/simulation.hpp"
 #include "granum/geometry/shape_template.hpp"
 
 namespace granum {
@@ -153,5 +154,41 @@ BuiltScenario build_scenario(Scenario& sc, Runtime& rt, spdlog::logger* log) {
   diags.throw_if_any();
   return b;
 }
+
+SimulationSetup make_simulation_setup(const Scenario& sc, BuiltScenario& built) {
+  SimulationSetup setup;
+  setup.materials = sc.materials;
+  setup.interactions = sc.interactions;
+  setup.shapes = std::move(built.shapes);
+  setup.contact = std::move(built.contact);
+  setup.walls = std::move(built.walls);
+  setup.wall_names = std::move(built.wall_names);
+  setup.integrator = std::move(built.integrator);
+  setup.observers = std::move(built.observers);
+  setup.observer_names = std::move(built.observer_names);
+  setup.inserters = std::move(built.inserters);
+  setup.inserter_names = std::move(built.inserter_names);
+  if (sc.dt.rayleigh) {
+    setup.dt_rayleigh_fraction = sc.dt.value;
+  } else {
+    setup.dt = sc.dt.value;
+  }
+  setup.duration = sc.run_duration();
+  setup.stop_when_observed = sc.duration.automatic;
+  setup.gravity = sc.simulation.vec3("gravity");
+  setup.seed = static_cast<std::uint64_t>(sc.simulation.integer("seed"));
+  setup.threads = static_cast<int>(sc.simulation.integer("threads"));
+  setup.skin = sc.simulation.real("skin");
+  setup.cell_size = sc.simulation.real("cell_size");
+  setup.reorder_every = static_cast<int>(sc.simulation.integer("reorder_every"));
+  setup.progress_interval_s = sc.simulation.real("progress_interval");
+  setup.checks.every = sc.checks.integer("every");
+  setup.checks.max_overlap_fraction = sc.checks.real("max_overlap_fraction");
+  setup.checks.energy_jump = sc.checks.real("energy_jump");
+  setup.checks.domain_margin = sc.checks.real("domain_margin");
+  setup.checkpoint_interval = sc.checkpoint.real("interval");
+  return setup;
+}
+
 
 }  // namespace granum

@@ -9,7 +9,10 @@ namespace granum {
 
 const ParamSchema& simulation_schema() {
   static const ParamSchema s = {
-      ParamSpec::real("duration", "s", "Simulated time after insertion and settling").positive(),
+      ParamSpec::real("max_duration", "s", "With duration = \"auto\": the longest the run may go on when its "
+                                           "observers have not finished")
+          .positive()
+          .def(60.0),
       ParamSpec::vec3("gravity", "m/s^2", "Gravitational acceleration").def(Vec3(0, 0, -9.81)),
       ParamSpec::integer("seed", "Random seed: a scenario and a seed give the same result bit for bit")
           .non_negative()
@@ -41,6 +44,22 @@ const ParamSchema& checkpoint_schema() {
           .def(0.0),
       ParamSpec::integer("keep", "How many of the newest checkpoints to keep").range(1, 1000).def(2),
       ParamSpec::string("directory", "Folder of the checkpoint files, relative to the run folder").def("checkpoints"),
+  };
+  return s;
+}
+
+const ParamSchema& start_schema() {
+  static const ParamSchema s = {
+      ParamSpec::string("bed", "Warm start: begin from the bodies of a saved bed (bed.gck of a run with save_bed, or any "
+                               "checkpoint) of the same walls, shapes and body count, path relative to the scenario; "
+                               "the inserters do not run, this scenario's materials and interactions apply")
+          .opt(),
+      ParamSpec::real("settle", "s", "Warm start: simulated time run from the bed before the run (and its observers) "
+                                     "starts, so the bed forgets the parameters it was made with")
+          .non_negative()
+          .def(1.0),
+      ParamSpec::boolean("save_bed", "Write RUN/bed.gck when pouring and settling end: a bed for warm starts")
+          .def(ParamValue(false)),
   };
   return s;
 }
@@ -119,6 +138,32 @@ TimeStepSpec parse_time_step(const toml::node* node, const SourceLocation& table
   (void)table_where;
   diags.error(where, "simulation.dt", "expected float (seconds) or string \"rayleigh:F\"");
   return dt;
+}
+
+DurationSpec parse_duration(const toml::node* node, const SourceLocation& table_where, Diagnostics& diags,
+                            const OverrideMap* ov) {
+  DurationSpec d;
+  if (!node) {
+    diags.error(table_where, "simulation.duration",
+                "missing: simulated seconds after insertion and settling (float > 0), or \"auto\"");
+    return d;
+  }
+  const auto where = location_of(*node, "simulation.duration", ov);
+  if (auto f = node->value<double>()) {
+    // A duration must give at least one step and a step count that fits: an infinite, huge or vanishing one would
+    // run zero steps and report the unsettled bed as a result.
+    if (!std::isfinite(*f) || !(*f > 0) || *f > 1e6)
+      diags.error(where, "simulation.duration", fmt::format("must be > 0 s and at most 1e6 s, got {:g}", *f));
+    d.seconds = *f;
+    return d;
+  }
+  if (auto s = node->value_exact<std::string>(); s && *s == "auto") {
+    d.automatic = true;
+    return d;
+  }
+  diags.error(where, "simulation.duration",
+              "expected seconds (float > 0) or \"auto\" (end when the observers have their samples)");
+  return d;
 }
 
 void resolve_materials(Scenario& sc, const ParamSchema& material_schema, const ParamSchema& pair_schema,

@@ -17,7 +17,8 @@ namespace {
 
 const std::vector<std::string> kTopLevel = {"extends",    "description", "simulation", "plugins",  "materials",
                                             "interactions", "contact",   "integrator", "shapes",   "walls",
-                                            "inserters",  "observers",   "checkpoint", "checks"};
+                                            "inserters",  "observers",   "checkpoint", "checks",
+                                            "start"};
 
 SourceLocation loc_of(const toml::source_region& r) {
   return {r.path ? *r.path : std::string(), static_cast<int>(r.begin.line), static_cast<int>(r.begin.column)};
@@ -434,13 +435,15 @@ Scenario load_scenario(const fs::path& file, const std::vector<Override>& overri
                   "simulation", sn ? "expected table" : "missing [simulation] section (duration, dt, …)");
       st = &empty;
     }
-    sc.simulation = validate_table(*st, simulation_schema(), "simulation", diags, &sc.overrides, {"dt"});
+    sc.simulation = validate_table(*st, simulation_schema(), "simulation", diags, &sc.overrides, {"dt", "duration"});
     sc.dt = parse_time_step(st->get("dt"), sc.simulation.where(), diags, &sc.overrides);
+    sc.duration = parse_duration(st->get("duration"), sc.simulation.where(), diags, &sc.overrides);
   }
 
   // [checkpoint] and [checks] (both optional)
   for (auto [name, schema, dest] : {std::tuple{"checkpoint", &checkpoint_schema(), &sc.checkpoint},
-                                    std::tuple{"checks", &checks_schema(), &sc.checks}}) {
+                                    std::tuple{"checks", &checks_schema(), &sc.checks},
+                                    std::tuple{"start", &start_schema(), &sc.start}}) {
     const auto* n = sc.merged.get(name);
     toml::table empty;
     const toml::table* t = n ? n->as_table() : &empty;
@@ -517,12 +520,21 @@ Scenario load_scenario(const fs::path& file, const std::vector<Override>& overri
   return sc;
 }
 
+Real Scenario::run_duration() const {
+  return duration.automatic ? simulation.real("max_duration") : duration.seconds;
+}
+
 std::string Scenario::resolved_toml() const {
   toml::table root;
   root.insert("simulation", to_toml(simulation));
   root.get("simulation")->as_table()->insert_or_assign("dt", dt.text());
+  if (duration.automatic)
+    root.get("simulation")->as_table()->insert_or_assign("duration", "auto");
+  else
+    root.get("simulation")->as_table()->insert_or_assign("duration", duration.seconds);
   root.insert("checkpoint", to_toml(checkpoint));
   root.insert("checks", to_toml(checks));
+  root.insert("start", to_toml(start));
   toml::table mats;
   for (Index i = 0; i < materials.size(); ++i) {
     const auto& m = materials[i];

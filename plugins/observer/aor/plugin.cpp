@@ -8,8 +8,11 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
+#include <utility>
+#include <vector>
 
 #include "drum_common.hpp"
 #include "granum/core/atomic_file.hpp"
@@ -39,9 +42,22 @@ class AorObserver final : public Observer {
     opt_.bin_width = p.real("bin_width");
     opt_.min_particles_per_bin = static_cast<std::size_t>(p.integer("min_particles_per_bin"));
     opt_.outlier_sigma = p.real("outlier_sigma");
+    opt_.shell_band = p.real("shell_band");
+    opt_.min_chord_fraction = p.real("min_chord_fraction");
     pictures_ = p.boolean("pictures");
     picture_px_ = static_cast<int>(p.integer("picture_size"));
     fail_invalid_ = p.boolean("fail_on_invalid");
+    steady_ = p.boolean("steady");
+    probe_dt_ = p.real("probe_interval");
+    window_ = p.real("steady_window");
+    tolerance_ = p.real("steady_tolerance");
+    if (steady_ && window_ < 4 * probe_dt_ * (1 - 1e-9))
+      p.fail("steady_window", fmt::format("the trend test needs at least five probes in its window: steady_window >= "
+                                          "4 x probe_interval = {:g} s", 4 * probe_dt_));
+  }
+
+  RunNeed run_need() const override {
+    return static_cast<int>(taken_.size()) < samples_ ? RunNeed::more : RunNeed::done;
   }
 
   long long every(Real dt) const override { return std::max<long long>(1, std::llround(0.005 / dt)); }
@@ -57,13 +73,23 @@ class AorObserver final : public Observer {
 
   void on_step(const SimView& v) override {
     if (!drum_) return;
+    if (steady_ && steady_at_ < 0) {
+      probe(v);
+      if (steady_at_ < 0) return;
+    }
+    const Real first = steady_ ? std::max(start_, steady_at_) : start_;
     while (static_cast<int>(taken_.size()) < samples_ &&
-           v.time + 0.5 * v.dt >= t0_ + start_ + interval_ * static_cast<Real>(taken_.size()))
+           v.time + 0.5 * v.dt >= t0_ + first + interval_ * static_cast<Real>(taken_.size()))
       take(v);
   }
 
   void on_finish(const SimView& v) override {
     if (!drum_) return;
+    if (taken_.empty() && steady_ && steady_at_ < 0 && log_) {
+      log_->warn("observers.{}: the AOR never became steady ({} probes; the last {:g} s changed by {:.2f} deg, more "
+                 "than steady_tolerance = {:g} deg)",
+                 name_, probes_.size(), window_, last_change_, tolerance_);
+    }
     if (taken_.empty()) {
       if (log_)
         log_->warn("observers.{}: the run ended ({:.3g} s) before the first sample at start = {:g} s; measuring once at "
@@ -88,8 +114,11 @@ class AorObserver final : public Observer {
     res_["aor_sd_deg"] = valid > 1 ? std::sqrt(sum2 / (valid - 1)) : (valid == 1 ? 0.0 : std::nan(""));
     res_["aor_r2_min"] = valid ? r2min : std::nan("");
     res_["samples"] = valid;
+    res_["samples_taken"] = static_cast<Real>(taken_.size());
+    res_["samples_invalid"] = static_cast<Real>(static_cast<int>(taken_.size()) - valid);
     for (std::size_t k = 0; k < taken_.size(); ++k)
       res_[fmt::format("aor_deg_{}", k + 1)] = taken_[k].r.ok ? taken_[k].r.angle_deg : std::nan("");
+    if (steady_) res_["steady_at_s"] = steady_at_ >= 0 ? steady_at_ : std::nan("");
     if (fill_ >= 0) {
       res_["fill_level"] = fill_;
       res_["solid_fraction"] = solid_;
@@ -97,8 +126,10 @@ class AorObserver final : public Observer {
     if (valid == 0 && fail_invalid_) failure_ = "no valid angle-of-repose sample";
     if (log_) {
       if (valid)
-        log_->info("observers.{}: AOR = {:.2f} +- {:.2f} deg over {} samples (min R^2 {:.3f}); aor.csv and pictures in {}",
-                   name_, mean, res_["aor_sd_deg"], valid, r2min, v.output_dir.empty() ? "(no output)" : v.output_dir.string());
+        log_->info("observers.{}: AOR = {:.2f} +- {:.2f} deg over {} valid of {} samples (min R^2 {:.3f}); aor.csv and "
+                   "pictures in {}",
+                   name_, mean, res_["aor_sd_deg"], valid, taken_.size(), r2min,
+                   v.output_dir.empty() ? "(no output)" : v.output_dir.string());
       else
         log_->warn("observers.{}: no valid AOR sample ({})", name_, taken_.empty() ? "none taken" : taken_.back().r.message);
     }
@@ -115,6 +146,10 @@ class AorObserver final : public Observer {
     for (const auto& s : taken_) {
       w.put(s.time);
       w.put(s.r.ok);
+      w.put(s.r.fitted);
+      w.put(s.r.shell_share);
+      w.put(s.r.usable_chord);
+      w.put(s.r.chord_fraction);
       w.put(s.r.angle_deg);
       w.put(s.r.slope);
       w.put(s.r.intercept);
@@ -123,6 +158,13 @@ class AorObserver final : public Observer {
       w.put<std::uint64_t>(s.r.particles_in_slab);
       w.put(s.r.message);
       w.put(s.picture);
+    }
+    w.put(steady_at_);
+    w.put(last_change_);
+    w.put<std::uint64_t>(probes_.size());
+    for (const auto& p : probes_) {
+      w.put(p.first);
+      w.put(p.second);
     }
   }
   void load_state(ByteReader& r, const SimView& v) override {
@@ -134,6 +176,10 @@ class AorObserver final : public Observer {
     for (auto& s : taken_) {
       r.get(s.time);
       r.get(s.r.ok);
+      r.get(s.r.fitted);
+      r.get(s.r.shell_share);
+      r.get(s.r.usable_chord);
+      r.get(s.r.chord_fraction);
       r.get(s.r.angle_deg);
       r.get(s.r.slope);
       r.get(s.r.intercept);
@@ -143,20 +189,72 @@ class AorObserver final : public Observer {
       r.get(s.r.message);
       r.get(s.picture);
     }
+    r.get(steady_at_);
+    r.get(last_change_);
+    probes_.resize(static_cast<std::size_t>(r.get<std::uint64_t>()));
+    for (auto& p : probes_) {
+      r.get(p.first);
+      r.get(p.second);
+    }
     drum_ = drum::find(v, wall_);
   }
   std::string failure() const override { return failure_; }
 
  private:
+  AorOptions options_for(const SimView& v, const DrumFrame& f, Real& th) const {
+    AorOptions o = opt_;
+    th = thickness_ > 0 ? thickness_ : default_thickness(drum::max_radius(v), f.length);
+    o.slab_thickness = th;
+    o.slab_start = cover_ ? f.length - th : 0;
+    return o;
+  }
+
+  // The steadiness test: every probe_interval a measurement without a picture; steady when a least-squares line
+  // through the valid probes of the last steady_window seconds (at least five) changes by at most steady_tolerance
+  // over the window. It is a test of the trend, not of the scatter: a bed still forgetting its start drifts, a
+  // steady one only scatters about its mean.
+  void probe(const SimView& v) {
+    const Real t = v.time - t0_;
+    if (!probes_.empty() && t + 0.5 * v.dt < probes_.back().first + probe_dt_) return;
+    const DrumFrame f = drum::analysis_frame(*drum_, v.gravity);
+    Real th = 0;
+    Real angle = std::nan("");
+    try {
+      const AorResult r = measure_angle_of_repose(v.state->spheres.x, v.state->spheres.radius, f, options_for(v, f, th));
+      if (r.ok) angle = r.angle_deg;
+    } catch (const std::exception&) {
+    }
+    probes_.emplace_back(t, angle);
+    if (t + 0.5 * v.dt < window_) return;
+    Real n = 0, st = 0, sa = 0, stt = 0, sta = 0;
+    for (const auto& [pt, pa] : probes_)
+      if (pt >= t - window_ - 0.5 * v.dt && std::isfinite(pa)) {
+        n += 1;
+        st += pt;
+        sa += pa;
+        stt += pt * pt;
+        sta += pt * pa;
+      }
+    if (n < 5) return;
+    const Real den = n * stt - st * st;
+    if (!(den > 0)) return;
+    last_change_ = std::abs((n * sta - st * sa) / den) * window_;
+    if (last_change_ <= tolerance_) {
+      steady_at_ = t;
+      if (log_)
+        log_->info("observers.{}: the AOR is steady at t = {:.3f} s (the last {:g} s changed by {:.2f} deg <= {:g}); "
+                   "sampling from t = {:.3f} s",
+                   name_, t, window_, last_change_, tolerance_, std::max(start_, t));
+    }
+  }
+
   void take(const SimView& v) {
     Sample s;
     s.time = v.time;
     const auto& sp = v.state->spheres;
-    AorOptions o = opt_;
     const DrumFrame f = drum::analysis_frame(*drum_, v.gravity);
-    const Real th = thickness_ > 0 ? thickness_ : 4 * drum::max_radius(v);
-    o.slab_thickness = th;
-    o.slab_start = cover_ ? f.length - th : 0;
+    Real th = 0;
+    const AorOptions o = options_for(v, f, th);
     try {
       s.r = measure_angle_of_repose(sp.x, sp.radius, f, o);
     } catch (const std::exception& e) {
@@ -178,8 +276,10 @@ class AorObserver final : public Observer {
     if (!v.output_dir.empty() && pictures_) {
       DrumSection sec;
       for (const auto& d : s.r.slab) sec.particles.push_back({d.x, d.y, d.r});
-      for (const auto& p : s.r.profile) sec.profile.push_back({p.x, p.y, p.used});
-      sec.has_fit = s.r.ok;
+      for (const auto& p : s.r.profile) sec.profile.push_back({p.x, p.y, p.used, drop_name(p.drop)});
+      sec.has_fit = s.r.fitted;
+      sec.valid = s.r.ok;
+      sec.shell_band_radius = s.r.shell_band > 0 ? f.radius - s.r.shell_band : 0;
       sec.slope = s.r.slope;
       sec.intercept = s.r.intercept;
       sec.fit_x_min = s.r.fit_x_min;
@@ -197,9 +297,13 @@ class AorObserver final : public Observer {
     }
     if (log_) {
       if (s.r.ok)
-        log_->info("observers.{}: sample {} at t = {:.3f} s: AOR = {:.2f} deg (R^2 {:.3f}, {} profile points, {} "
-                   "particles in the slab)",
-                   name_, k, v.time - t0_, s.r.angle_deg, s.r.r_squared, s.r.points_used, s.r.particles_in_slab);
+        log_->info("observers.{}: sample {} at t = {:.3f} s: AOR = {:.2f} deg (R^2 {:.3f}, {} profile points over {:.0f} "
+                   "% of the chord, {:.0f} % of the profile in the shell band, {} particles in the slab)",
+                   name_, k, v.time - t0_, s.r.angle_deg, s.r.r_squared, s.r.points_used, 100 * s.r.chord_fraction,
+                   100 * s.r.shell_share, s.r.particles_in_slab);
+      else if (s.r.fitted)
+        log_->warn("observers.{}: sample {} at t = {:.3f} s: INVALID (fit {:.2f} deg not used): {}", name_, k,
+                   v.time - t0_, s.r.angle_deg, s.r.message);
       else
         log_->warn("observers.{}: sample {} at t = {:.3f} s: no fit: {}", name_, k, v.time - t0_, s.r.message);
     }
@@ -208,14 +312,38 @@ class AorObserver final : public Observer {
   }
 
   void write_csv(const std::filesystem::path& dir) const {
-    std::string t = "sample,time_s,run_time_s,ok,aor_deg,slope,intercept,r_squared,points_used,particles_in_slab,picture\n";
+    std::string t = "sample,time_s,run_time_s,ok,aor_deg,slope,intercept,r_squared,points_used,particles_in_slab,"
+                    "shell_share,usable_chord_mm,chord_fraction,fit_deg,picture,reason\n";
     for (std::size_t k = 0; k < taken_.size(); ++k) {
       const auto& s = taken_[k];
-      t += fmt::format("{},{:.6g},{:.6g},{},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{}\n", k + 1, s.time, s.time - t0_,
-                       s.r.ok ? 1 : 0, s.r.ok ? s.r.angle_deg : std::nan(""), s.r.slope, s.r.intercept, s.r.r_squared,
-                       s.r.points_used, s.r.particles_in_slab, s.picture);
+      std::string why = s.r.ok ? "" : s.r.message;
+      std::replace(why.begin(), why.end(), '"', '\'');
+      t += fmt::format("{},{:.6g},{:.6g},{},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{:.4f},{:.2f},{:.4f},{:.6g},{},\"{}\"\n", k + 1,
+                       s.time, s.time - t0_, s.r.ok ? 1 : 0, s.r.ok ? s.r.angle_deg : std::nan(""), s.r.slope,
+                       s.r.intercept, s.r.r_squared, s.r.points_used, s.r.particles_in_slab, s.r.shell_share,
+                       1e3 * s.r.usable_chord, s.r.chord_fraction, s.r.fitted ? s.r.angle_deg : std::nan(""),
+                       s.picture, why);
     }
     write_file_atomically(dir / "aor.csv", t);
+  }
+
+  // One seed width at least, the paper's share of its drum's length (8.5 mm of 50 mm = 17 %), at most two seed
+  // widths: a fixed two widths would be half of a short drum, where the end walls hold the pile up.
+  static Real default_thickness(Real r_max, Real length) {
+    const Real two_widths = 4 * r_max;
+    if (!(length > 0)) return two_widths;
+    return std::clamp<Real>(0.17 * length, 2 * r_max, two_widths);
+  }
+
+  static std::string drop_name(ProfilePoint::Drop d) {
+    switch (d) {
+      case ProfilePoint::Drop::sparse: return "sparse";
+      case ProfilePoint::Drop::shell_band: return "shell_band";
+      case ProfilePoint::Drop::trimmed: return "trimmed";
+      case ProfilePoint::Drop::outlier: return "outlier";
+      case ProfilePoint::Drop::none: break;
+    }
+    return "";
   }
 
   std::string name_;
@@ -227,6 +355,10 @@ class AorObserver final : public Observer {
   AorOptions opt_;
   bool pictures_ = true, fail_invalid_ = false;
   int picture_px_ = 800;
+  bool steady_ = false;
+  Real probe_dt_ = 0.1, window_ = 1.0, tolerance_ = 1.0;
+  Real steady_at_ = -1, last_change_ = std::nan("");  // run time the series became steady (< 0: not yet)
+  std::vector<std::pair<Real, Real>> probes_;          // (run time, AOR deg or NaN)
   Real t0_ = 0, fill_ = -1, solid_ = 0;
   const Wall* drum_ = nullptr;
   std::vector<Sample> taken_;
@@ -247,7 +379,7 @@ void register_all(Registrar& r) {
           ParamSpec::string("wall", "Drum wall (default: the first wall with a drum frame)").opt().names_a("walls"),
           ParamSpec::string("side", "End wall the slab lies against: base = the material plate, cover = the acrylic cover")
               .def("base").one_of({"base", "cover"}),
-          ParamSpec::real("thickness", "m", "Slab thickness along the axis (0 = two widths of the widest particle = 4 r_max)")
+          ParamSpec::real("thickness", "m", "Slab thickness along the axis (0 = 17 % of the drum length, the paper's share, within one to two widths of the widest particle: 2-4 r_max)")
               .non_negative().def(ParamValue(Real(0.0))),
           ParamSpec::real("start", "s", "First sample this long after the run starts (after insertion and settling): steady state")
               .non_negative().def(ParamValue(Real(2.0))),
@@ -258,9 +390,19 @@ void register_all(Registrar& r) {
           ParamSpec::real("bin_width", "m", "Profile sampling interval (0 = the mean sphere radius)").non_negative().def(ParamValue(Real(0.0))),
           ParamSpec::integer("min_particles_per_bin", "Bins covered by fewer slab particles are not the bed surface")
               .range(1, 1000).def(2),
+          ParamSpec::real("shell_band", "m", "Profile points this close to the shell are dropped before trimming: the envelope follows the shell there, not the pile (0 = 2 r_max, one width of the widest particle)")
+              .non_negative().def(ParamValue(Real(0.0))),
+          ParamSpec::real("min_chord_fraction", "", "A sample is invalid when its fitted points span less than this fraction of the fitted line's chord across the drum (0 = no check)")
+              .range(0.0, 1.0).def(ParamValue(Real(0.25))),
           ParamSpec::real("outlier_sigma", "", "Refit without points beyond this many robust sigmas (0 = off)").non_negative().def(ParamValue(Real(3.5))),
           ParamSpec::boolean("pictures", "Write aor_sample_K.svg for each sample").def(ParamValue(true)),
           ParamSpec::integer("picture_size", "Picture width and height, px").range(100, 10000).def(800),
+          ParamSpec::boolean("steady", "Sample only once the running AOR is steady (probes every probe_interval; steady when a line through the last steady_window s changes by at most steady_tolerance), and not before `start`")
+              .def(ParamValue(false)),
+          ParamSpec::real("probe_interval", "s", "With steady: time between probe measurements").positive().def(ParamValue(Real(0.1))),
+          ParamSpec::real("steady_window", "s", "With steady: the window of the trend test").positive().def(ParamValue(Real(1.0))),
+          ParamSpec::real("steady_tolerance", "deg", "With steady: the largest change of the fitted trend over the window")
+              .positive().def(ParamValue(Real(1.0))),
           ParamSpec::boolean("fail_on_invalid", "Fail the run (exit 3) when no sample gives a fit").def(ParamValue(false)),
       });
 }

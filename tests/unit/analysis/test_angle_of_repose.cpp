@@ -144,3 +144,77 @@ TEST_CASE("line fit against exact data", "[aor]") {
   const std::vector<Real> one{1};
   CHECK_THROWS_AS(fit_line(one, one), std::invalid_argument);
 }
+
+namespace {
+// A bed under y = tan(angle)·x whose upper end climbs the shell: a ridge `ridge` thick along the shell from where the
+// line meets it up to the top (90°) (what a turning base at high wall friction does next to itself in the tilted drum).
+granum::test::Bed climbing_bed(Real angle_deg, Real ridge, const DrumFrame& f) {
+  granum::test::Bed bed;
+  auto to_world = mapper(f);
+  const Real m = std::tan(angle_deg / kDegPerRad), spacing = 2 * r, row = spacing * std::sqrt(3.0) / 2;
+  int layer = 0;
+  for (Real s = r; s <= L - r; s += spacing, ++layer) {
+    int irow = 0;
+    for (Real y = -R; y <= R; y += row, ++irow)
+      for (Real x = -R + (irow % 2) * r + (layer % 2) * r * 0.5; x <= R; x += spacing) {
+        const Real rho = std::hypot(x, y), phi = std::atan2(y, x) * kDegPerRad;
+        if (rho > R - r) continue;
+        const bool under_line = y <= m * x - r;
+        const bool on_ridge = rho >= R - ridge && phi >= angle_deg && phi <= 90;
+        if (!under_line && !on_ridge) continue;
+        bed.centres.push_back(to_world(Vec3(x, y, s)));
+        bed.radii.push_back(r);
+      }
+  }
+  return bed;
+}
+}  // namespace
+
+TEST_CASE("AOR of a bed that climbs the shell: the shell band is dropped, not fitted", "[aor]") {
+  const Real angle = GENERATE(30.0, 40.0);
+  const DrumFrame f = drum_frame_from_plate_angle(45, R, L, Vec3(0.01, -0.2, 0.3), g, Vec3(0.3, 1, 0));
+  const auto bed = climbing_bed(angle, 6 * r, f);
+  const AorResult res = measure_angle_of_repose(bed.centres, bed.radii, f);
+  INFO("true " << angle << ", measured " << res.angle_deg << ", R2 " << res.r_squared << ", shell share "
+               << res.shell_share << ", chord fraction " << res.chord_fraction << ": " << res.message);
+  REQUIRE(res.ok);
+  CHECK(std::abs(res.angle_deg - angle) < 1.0);
+  // The envelope over the ridge follows the shell: those points are in the band, reported, and never fitted.
+  CHECK(res.shell_share > 0.25);
+  std::size_t band = 0;
+  for (const ProfilePoint& p : res.profile)
+    if (p.drop == ProfilePoint::Drop::shell_band) {
+      ++band;
+      CHECK_FALSE(p.used);
+      CHECK(std::hypot(p.x, p.y) > R - 2 * r * 1.0001);
+    }
+  CHECK(band > 10);
+  for (const ProfilePoint& p : res.profile)
+    if (p.used) CHECK(std::hypot(p.x, p.y) <= R - 2 * r);
+  // The ridge hides the line wherever it runs above it (all x > 0), so the fit spans the middle 60 % of the line's
+  // left half: 0.6 · R cos θ · (1 / cos θ) / 2R = 0.3 of the chord, minus the band at the lower end.
+  CHECK(res.chord_fraction > 0.25);
+  CHECK(res.chord_fraction < 0.35);
+  // Without the band (radius unknown) the same profile is the old measurement: the shell arc drags the fit off.
+  DrumFrame blind = f;
+  blind.radius = 0;
+  const AorResult old = measure_angle_of_repose(bed.centres, bed.radii, blind);
+  INFO("without the band: " << old.angle_deg);
+  CHECK(std::abs(old.angle_deg - angle) > 5.0);
+}
+
+TEST_CASE("AOR sample whose fit spans too little of the chord is invalid, with the reason", "[aor]") {
+  // A pile riding a ridge 0.6 R thick on the shell: off the band only a stub of the slope is left to fit.
+  const DrumFrame f = drum_frame_from_plate_angle(90, R, L, Vec3::Zero(), g, Vec3(1, 0, 0));
+  const auto bed = climbing_bed(30.0, 0.6 * R, f);
+  AorOptions o;
+  o.min_chord_fraction = 0.5;
+  const AorResult res = measure_angle_of_repose(bed.centres, bed.radii, f, o);
+  INFO("chord fraction " << res.chord_fraction << ", angle " << res.angle_deg << ": " << res.message);
+  CHECK(res.fitted);
+  CHECK_FALSE(res.ok);
+  CHECK(res.chord_fraction < 0.5);
+  CHECK_THAT(res.message, Catch::Contains("chord"));
+  o.min_chord_fraction = 0;  // the check off: the same fit counts
+  CHECK(measure_angle_of_repose(bed.centres, bed.radii, f, o).ok);
+}

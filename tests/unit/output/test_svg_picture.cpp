@@ -13,7 +13,7 @@ using granum::test::XmlNode;
 TEST_CASE("drum section SVG", "[svg]") {
   DrumSection s;
   for (int i = 0; i < 17; ++i) s.particles.push_back({-0.05 + 0.006 * i, -0.02 + 0.002 * i, 1.5e-3});
-  for (int i = 0; i < 9; ++i) s.profile.push_back({-0.04 + 0.01 * i, 0.7 * (-0.04 + 0.01 * i), i > 1 && i < 7});
+  for (int i = 0; i < 9; ++i) s.profile.push_back({-0.04 + 0.01 * i, 0.7 * (-0.04 + 0.01 * i), i > 1 && i < 7, i > 1 && i < 7 ? "" : "trimmed"});
   s.has_fit = true;
   s.slope = std::tan(35.0 / kDegPerRad);
   s.fit_x_min = -0.02;

@@ -46,6 +46,14 @@ struct AorOptions {
   // A bin counts the slab discs covering its centre (the bed column under it); bins with fewer are dropped: a lone
   // particle (stray, or the thin edge of the bed) is not the bed surface.
   std::size_t min_particles_per_bin = 2;
+  // Profile points within this distance of the shell (in the cross-section, from the drum centre) are dropped before
+  // trimming: there the envelope follows the shell, not the pile. At 45° the turning base drags the pile next to it
+  // up the shell, and a fit through those points measures a chord of the shell arc. ≤ 0: 2 r_max (one width of the
+  // widest particle). Needs frame.radius > 0; without it no band is dropped.
+  Real shell_band = 0;
+  // The fitted points must span at least this fraction of the fitted line's chord across the drum, or the sample is
+  // not a measurement of the pile's slope (ok = false, fitted = true, message says why). 0 = no check.
+  Real min_chord_fraction = 0.25;
   // After a fit, drop points with |residual| > k·σ and refit (≤ 3 passes); σ = 1.4826 × median |residual| (robust:
   // several stray particles cannot mask each other). A flat bed's envelope ripple stays well inside 3.5 σ. 0 = off.
   Real outlier_sigma = 3.5;
@@ -55,6 +63,8 @@ struct ProfilePoint {
   Real x = 0, y = 0;        // in-plane coordinates, m
   std::size_t count = 0;    // slab discs covering the bin centre
   bool used = false;        // kept for the fit (not trimmed, not an outlier)
+  // Why a point was not used: too few discs, in the shell band, trimmed at an end, or rejected as an outlier.
+  enum class Drop : unsigned char { none, sparse, shell_band, trimmed, outlier } drop = Drop::none;
 };
 
 struct ProjectedDisc {
@@ -62,13 +72,19 @@ struct ProjectedDisc {
 };
 
 struct AorResult {
-  bool ok = false;
+  bool ok = false;          // a valid measurement: fitted, and the fit spans enough of the chord
+  bool fitted = false;      // a line was fitted (slope, intercept, r_squared set), valid or not
   std::string message;      // why not ok
   Real angle_deg = 0;       // atan(|slope|)
   Real slope = 0, intercept = 0, r_squared = 0;
   std::size_t points_used = 0;
   std::size_t particles_in_slab = 0;
   Real fit_x_min = 0, fit_x_max = 0;  // x-range of the used points
+  Real shell_band = 0;                // m, the band applied (0: none)
+  Real shell_share = 0;               // share of the profile points with enough discs that lay in the shell band
+  Real chord_length = 0;              // m, length of the fitted line across the drum circle (0: radius unknown)
+  Real usable_chord = 0;              // m, length along the fitted line spanned by the used points
+  Real chord_fraction = 0;            // usable_chord / chord_length (0 when the radius is unknown)
   std::vector<ProfilePoint> profile;  // every non-empty bin, in x order
   std::vector<ProjectedDisc> slab;    // the slab's particles projected (for the picture)
   CrossSectionAxes axes;

@@ -12,6 +12,12 @@ namespace granum {
 
 class GRANUM_API Observer {
  public:
+  // Whether the run needs this observer's further steps: `none` = it takes no part in deciding when the run ends
+  // (energies, VTK frames), `more` = it has measurements still to take, `done` = it has taken them all. With
+  // `duration = "auto"` the run ends at the first observer step after which some observer is `done` and none needs
+  // `more` (or at max_duration).
+  enum class RunNeed { none, more, done };
+  virtual RunNeed run_need() const { return RunNeed::none; }
   virtual ~Observer();
   virtual void on_start(const SimView&) {}
   virtual void on_step(const SimView& view) = 0;

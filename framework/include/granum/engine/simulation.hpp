@@ -19,6 +19,7 @@
 #include "granum/api/sim_view.hpp"
 #include "granum/api/wall.hpp"
 #include "granum/core/byte_stream.hpp"
+#include "granum/engine/bed.hpp"
 #include "granum/export.hpp"
 #include "granum/owned.hpp"
 
@@ -70,7 +71,10 @@ struct SimulationSetup {
   std::vector<std::string> inserter_names;
   Real dt = 0;                    // fixed step, s (used when dt_rayleigh_fraction == 0)
   Real dt_rayleigh_fraction = 0;  // > 0: dt = fraction * Rayleigh time of the smallest sphere ("rayleigh:0.30")
-  Real duration = 0;              // simulated time run() advances, s
+  Real duration = 0;              // simulated time run() advances, s (with stop_when_observed: the most it advances)
+  // duration = "auto": run() ends at the first observer step after which an observer reports RunNeed::done and
+  // none RunNeed::more (Observer::run_need), so no simulated second is spent once the answer is known.
+  bool stop_when_observed = false;
   Vec3 gravity = Vec3(0, 0, -9.81);
   std::uint64_t seed = 0;
   int threads = 1;                // 0 = OpenMP default
@@ -145,6 +149,8 @@ class GRANUM_API Simulation final : public InsertionTarget {
   // Advances `duration` of simulated time from now, calling observers (on_start, every N steps, on_finish) and the
   // progress callback. Throws SimulationError on non-finite state.
   void run();
+  // True while an inserter still places bodies (a rain pour that goes on into the run).
+  bool pouring() const;
   // Observer results keyed "<observer name>.<key>".
   std::map<std::string, Real> results() const;
   // Failure messages of observers ("<name>: message"); empty = all checks passed.
@@ -157,6 +163,13 @@ class GRANUM_API Simulation final : public InsertionTarget {
   // taken in the same order).
   void save_state(ByteWriter& out) const;
   void load_state(ByteReader& in);
+  // --- warm starts (granum/engine/bed.hpp): the bodies of a saved state, parsed without building a simulation.
+  static Bed parse_bed(std::string_view state);
+  // Puts the bed's bodies into this (empty) simulation: shape classes, poses, velocities and angular momenta, the
+  // time and step; the contact lists are rebuilt, without history. Inserters do not run after it. insert_initial()
+  // then runs `settle_time` seconds (observers not yet started) so the bed adapts to this scenario's parameters.
+  // Throws CheckpointError when the bed's shape classes or sphere layout differ from this scenario's.
+  void start_from_bed(const Bed& bed, Real settle_time);
   // FNV-1a hash of the bodies' positions, orientations, velocities and angular momenta plus time and step: two
   // runs with the same digest ended in the same state bit for bit.
   std::uint64_t state_digest() const;

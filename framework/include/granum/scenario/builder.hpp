@@ -26,4 +26,9 @@ struct BuiltScenario {
 // Throws ConfigError with every problem found.
 GRANUM_API BuiltScenario build_scenario(Scenario& sc, Runtime& rt, spdlog::logger* log);
 
+struct SimulationSetup;
+// The engine's setup from a validated scenario and its built objects (moved out of `built`): what granum run, the
+// benchmarks and the tests hand to Simulation. Logging, progress, output folder and checkpoints are the caller's.
+GRANUM_API SimulationSetup make_simulation_setup(const Scenario& sc, BuiltScenario& built);
+
 }  // namespace granum

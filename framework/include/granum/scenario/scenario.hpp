@@ -36,6 +36,11 @@ struct Instance {
   bool valid = true;  // false when its table had errors (the factory is then not called)
 };
 
+struct DurationSpec {
+  bool automatic = false;  // "auto": until the observers have their samples, at most simulation.max_duration
+  Real seconds = 0;
+};
+
 struct TimeStepSpec {
   bool rayleigh = false;
   Real value = 0;  // seconds, or the Rayleigh fraction
@@ -50,7 +55,11 @@ struct Scenario {
   ParamTable simulation;
   ParamTable checkpoint;  // [checkpoint] interval, keep, directory
   ParamTable checks;      // [checks] instability detection
+  ParamTable start;       // [start] warm start from a bed, bed saving
   TimeStepSpec dt;
+  DurationSpec duration;
+  // Simulated time run() advances (the maximum with duration = "auto").
+  Real run_duration() const;
   MaterialTable materials;
   std::map<std::string, SourceLocation> material_where;
   // Raw interaction tables by material pair; validated against the contact model's pair schema.
