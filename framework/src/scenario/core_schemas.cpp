@@ -140,6 +140,18 @@ TimeStepSpec parse_time_step(const toml::node* node, const SourceLocation& table
   return dt;
 }
 
+namespace {
+const char* toml_type_name(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::table: return "table";
+    case toml::node_type::array: return "array";
+    case toml::node_type::boolean: return "boolean";
+    case toml::node_type::date: case toml::node_type::time: case toml::node_type::date_time: return "date/time";
+    default: return "value";
+  }
+}
+}  // namespace
+
 DurationSpec parse_duration(const toml::node* node, const SourceLocation& table_where, Diagnostics& diags,
                             const OverrideMap* ov) {
   DurationSpec d;
@@ -153,7 +165,7 @@ DurationSpec parse_duration(const toml::node* node, const SourceLocation& table_
     // A duration must give at least one step and a step count that fits: an infinite, huge or vanishing one would
     // run zero steps and report the unsettled bed as a result.
     if (!std::isfinite(*f) || !(*f > 0) || *f > 1e6)
-      diags.error(where, "simulation.duration", fmt::format("must be > 0 s and at most 1e6 s, got {:g}", *f));
+      diags.error(where, "simulation.duration", fmt::format("out of range: must be > 0 s and at most 1e6 s, got {:g}", *f));
     d.seconds = *f;
     return d;
   }
@@ -162,7 +174,8 @@ DurationSpec parse_duration(const toml::node* node, const SourceLocation& table_
     return d;
   }
   diags.error(where, "simulation.duration",
-              "expected seconds (float > 0) or \"auto\" (end when the observers have their samples)");
+              fmt::format("expected float, got {} (seconds > 0, or \"auto\": end when the observers have their samples)",
+                          node->is_string() ? "string \"" + *node->value<std::string>() + "\"" : std::string(toml_type_name(*node))));
   return d;
 }
 

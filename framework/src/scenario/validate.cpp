@@ -174,6 +174,7 @@ ParamTable validate_table(const toml::table& table, const ParamSchema& schema, c
                         static_cast<int>(src.begin.column)});
   std::vector<std::string> known;
   for (const auto& s : schema) known.push_back(s.name);
+  known.insert(known.end(), skip.begin(), skip.end());  // validated by their own readers, but keys all the same
   // Unknown keys, reported where the key is written.
   for (auto&& [k, v] : table) {
     const std::string name(k.str());
