@@ -26,8 +26,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void run_usage() {
-  fmt::print(stderr,
+void run_usage(std::FILE* to = stderr) {
+  fmt::print(to,
              "usage: granum run SCENARIO [--set key=value]... [--bed BED] [--output DIR] [--force] [--threads N]\n"
              "       granum run --restart CHECKPOINT [--output DIR] [--force] [--threads N]\n"
              "       granum check SCENARIO [--set key=value]...\n");
@@ -105,6 +105,10 @@ int cmd_run(Args& a, bool check_only, spdlog::logger& log) {
       if (a.done()) throw ConfigError(SourceLocation{"cli", 0, 0}, opt, std::string("missing value after ") + opt);
       return a.next();
     };
+    if (s == "--help" || s == "-h") {
+      run_usage(stdout);
+      return kOk;
+    }
     if (s == "--set") {
       overrides.push_back(parse_override(value("--set")));
     } else if (s.rfind("--set=", 0) == 0) {
@@ -126,7 +130,8 @@ int cmd_run(Args& a, bool check_only, spdlog::logger& log) {
       } catch (...) {
         threads = -2;
       }
-      if (threads < 0) throw ConfigError(SourceLocation{"cli", 0, 0}, "--threads", "expected an integer >= 0");
+      if (threads < 0 || threads > 1024)
+        throw ConfigError(SourceLocation{"cli", 0, 0}, "--threads", "expected an integer from 0 (all usable CPUs) to 1024");
     } else if (!s.empty() && s[0] == '-') {
       fmt::print(stderr, "granum: unknown option '{}'\n", s);
       run_usage();
@@ -267,7 +272,7 @@ int cmd_run(Args& a, bool check_only, spdlog::logger& log) {
     }
     if (bed && restart.empty()) {
       try {
-        sim.start_from_bed(*bed, sc.start.real("settle"));
+        sim.start_from_bed(*bed, sc.start.real("settle"), sc.start.real("perturb"));
       } catch (const CheckpointError& e) {
         sc.start.fail("bed", bed->file.string() + ": " + e.what());
       }

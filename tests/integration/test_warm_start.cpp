@@ -251,3 +251,56 @@ TEST_CASE("duration = auto ends the run after the last AOR sample of a steady se
   }
   fs::remove_all(d);
 }
+
+TEST_CASE("a campaign with [bed] warm_start pours one bed and starts every point from it", "[warm][campaign]") {
+  const fs::path& b = bed_run();
+  const fs::path d = temp_dir("campaign");
+  std::ofstream(d / "study.toml") << "scenario = \"" << (b / "drum.toml").string() << R"("
+replicates = 2
+jobs = 2
+set = ["start.settle=0.2"]
+[bed]
+warm_start = true
+duration = 0.3
+[design]
+type = "full_factorial"
+levels = 3
+[[factors]]
+name = "A"
+key = 'interactions."wheat-wheat".static_friction'
+low = 0.1
+high = 0.5
+[[responses]]
+name = "aor"
+result = "aor.aor_mean_deg"
+[analysis]
+model = "quadratic"
+)";
+  const std::string cmd = "study run \"" + (d / "study.toml").string() + "\" --output \"" + (d / "c").string() +
+                          "\" --threads 1";
+  const int rc = run_cli(cmd, d / "log.txt");
+  INFO(slurp(d / "log.txt"));
+  REQUIRE(rc == 0);
+  const fs::path bed = d / "c" / "points" / "bed" / "bed.gck";
+  REQUIRE(fs::exists(bed));
+  const auto bed_time = fs::last_write_time(bed);
+  // every point started from the campaign's bed; the two replicates of a point differ (their seeds draw the
+  // start.perturb velocities), so the design's pure error is not zero
+  std::vector<std::string> digests;
+  for (const auto& e : fs::directory_iterator(d / "c" / "points")) {
+    if (!e.is_directory() || e.path().filename() == "bed") continue;
+    const auto j = results(e.path());
+    CHECK(fs::equivalent(j["warm_start"]["bed"].get<std::string>(), bed));
+    CHECK(j["bodies"].get<int>() == 150);
+    digests.push_back(j["state_digest"].get<std::string>());
+  }
+  CHECK(digests.size() == 6);
+  std::sort(digests.begin(), digests.end());
+  CHECK(std::unique(digests.begin(), digests.end()) == digests.end());
+  // resumed: nothing poured or run again
+  const int rc2 = run_cli(cmd + " --resume", d / "log2.txt");
+  INFO(slurp(d / "log2.txt"));
+  CHECK(rc2 == 0);
+  CHECK(fs::last_write_time(bed) == bed_time);
+  fs::remove_all(d);
+}

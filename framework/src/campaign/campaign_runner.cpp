@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "granum/campaign/mpi_context.hpp"
 #include "granum/campaign/run_farm.hpp"
@@ -200,6 +201,31 @@ CampaignResult run_campaign(const StudySpec& spec, const CampaignOptions& opt) {
     write_file_atomically(out / "design.csv", design_csv(spec));
     show_done_from_disk(spec, requests, out, res.points);
     write_file_atomically(out / "results.csv", results_csv(spec, res.points));
+  }
+  if (spec.warm_start) {
+    // One bed for the whole campaign, poured once by a run of the scenario with the study's sets (resumable like
+    // the points: done when its results.json exists); every point then starts from it.
+    const fs::path bed = fs::absolute(out / "points" / "bed" / "bed.gck").lexically_normal();
+    RunRequest b;
+    b.name = "bed";
+    b.scenario = spec.scenario;
+    b.sets = spec.sets;
+    b.sets.push_back("start.save_bed=true");
+    b.sets.push_back(fmt::format("simulation.duration={:.17g}", spec.bed_duration));
+    b.sets.push_back(fmt::format("simulation.seed={}", spec.seed));
+    FarmOptions bf = farm_options(spec, opt);
+    bf.jobs = 1;
+    bf.threads_per_run = 0;
+    bf.required_results.clear();
+    if (opt.progress) opt.progress("bed: pouring the campaign's bed (points/bed/)");
+    const auto bo = run_farm({b}, bf);
+    if (bo.front().status != "done" || !fs::exists(bed))
+      throw std::runtime_error(  // a runtime failure (exit 3), not bad input
+          spec.file.string() + ": the campaign's bed-making run " +
+          (bo.front().status != "done" ? "failed: " + bo.front().error
+                                       : std::string("wrote no bed (the pour did not finish within [bed] duration; see "
+                                                     "points/bed/granum.log)")));
+    for (auto& r : requests) r.sets.push_back("start.bed=\"" + bed.string() + "\"");
   }
   FarmOptions farm = farm_options(spec, opt);
   farm.on_started = [&res](std::size_t i) { res.points[i].status = "running"; };

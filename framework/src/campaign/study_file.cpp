@@ -45,6 +45,17 @@ const ParamSchema& top_schema() {
                              ParamSpec::real("high", "", "Upper limit").def(0.0),
                              ParamSpec::real("importance", "", "Importance 1-5").range(1, 5).def(3.0)})
           .def(ParamValue(std::vector<std::shared_ptr<ParamTable>>{})),
+      ParamSpec::table("bed", "Warm starts: one bed for every point",
+                       {ParamSpec::boolean("warm_start", "Pour one bed (the scenario with the study's sets) in the "
+                                                         "campaign folder, once, and start every point from it "
+                                                         "(granum run --bed; the points' seeds then draw "
+                                                         "start.perturb)")
+                            .def(ParamValue(false)),
+                        ParamSpec::real("duration", "s", "Run time of the bed-making run after its pour and settling "
+                                                        "(long enough to finish a pour that goes on into the run)")
+                            .positive()
+                            .def(0.01)})
+          .opt(),
       ParamSpec::table("analysis", "Response-surface analysis",
                        {ParamSpec::string("model", "Model: linear, 2fi, quadratic, cubic or a term list").def("quadratic")}),
   };
@@ -77,6 +88,8 @@ StudySpec load_study(const fs::path& file) {
   s.seed = p.integer("seed");
   s.sets = p.string_list("set");
   s.model = p.table("analysis").string("model");
+  s.warm_start = p.table("bed").boolean("warm_start");
+  s.bed_duration = p.table("bed").real("duration");
   for (const auto& f : p.table_list("factors")) {
     Factor x{f->string("name"), f->string("key"), f->real("low"), f->real("high")};
     if (!(x.high > x.low)) diags.error(f->where("high"), f->key_path("high"), "high must be greater than low");

@@ -2,6 +2,7 @@
 #include "granum/engine/simulation.hpp"
 
 #include "simulation_impl.hpp"
+#include "granum/engine/usable_cpus.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -978,7 +979,11 @@ Simulation::Simulation(SimulationSetup setup) : p_(std::make_unique<Impl>()) {
   }
   m.nm = s.materials.size();
 #ifdef _OPENMP
-  m.threads = s.threads > 0 ? s.threads : omp_get_max_threads();
+  if (s.threads > 1024)
+    throw ConfigError(SourceLocation{}, "simulation.threads",
+                      fmt::format("{} threads asked for; at most 1024 (0 = the {} CPUs this process may use)", s.threads,
+                                  usable_cpus()));
+  m.threads = s.threads > 0 ? s.threads : usable_cpus();
 #else
   m.threads = 1;
 #endif

@@ -3,6 +3,7 @@
 // force sum: a rebuilt list with the same pairs in another order would change the last bits of the result.
 #include <fmt/format.h>
 
+#include <random>
 #include <sstream>
 
 #include "simulation_impl.hpp"
@@ -324,7 +325,7 @@ Bed Simulation::parse_bed(std::string_view state) {
   return bed;
 }
 
-void Simulation::start_from_bed(const Bed& bed, Real settle_time) {
+void Simulation::start_from_bed(const Bed& bed, Real settle_time, Real perturb_speed) {
   Impl& m = *p_;
   if (m.phase != 0 || m.st.bodies.size() != 0)
     throw CheckpointError("a bed can only start a simulation that holds no bodies yet");
@@ -337,6 +338,14 @@ void Simulation::start_from_bed(const Bed& bed, Real settle_time) {
     bb.q[k] = bed.q[k];  // as saved (add_body normalises: the same to rounding, but keep the bits)
     bb.L[k] = bed.L[k];
     bb.omega[k] = bed.omega[k];
+  }
+  if (perturb_speed > 0) {  // a direction uniform on the sphere per body, in body order, from the scenario's seed
+    std::normal_distribution<Real> n01(0, 1);
+    auto& bb = m.st.bodies;
+    for (std::size_t k = 0; k < bb.size(); ++k) {
+      Vec3 d(n01(m.rng), n01(m.rng), n01(m.rng));
+      if (d.norm() > 0) bb.v[k] += perturb_speed * d.normalized();
+    }
   }
   const auto& sp = m.st.spheres;
   if (sp.radius.size() != bed.sphere_radius.size())

@@ -17,9 +17,10 @@ const ParamSchema& simulation_schema() {
       ParamSpec::integer("seed", "Random seed: a scenario and a seed give the same result bit for bit")
           .non_negative()
           .def(1),
-      ParamSpec::integer("threads", "OpenMP threads (0 = all cores); results do not depend on it")
-          .non_negative()
-          .def(20),
+      ParamSpec::integer("threads", "OpenMP threads (0 = the CPUs this process may use: affinity, cgroup quota, "
+                                    "OMP_NUM_THREADS); results do not depend on it")
+          .range(0, 1024)
+          .def(0),
       ParamSpec::real("skin", "m", "Verlet skin: neighbour lists are rebuilt when a sphere moved skin/2")
           .non_negative()
           .def(0.0005),
@@ -58,6 +59,11 @@ const ParamSchema& start_schema() {
                                      "starts, so the bed forgets the parameters it was made with")
           .non_negative()
           .def(1.0),
+      ParamSpec::real("perturb", "m/s", "Warm start: every body gets a velocity of this size in a direction drawn from "
+                                        "simulation.seed, so runs from one bed with other seeds are independent "
+                                        "replicates (0: every run from one bed is the same run)")
+          .non_negative()
+          .def(1e-4),
       ParamSpec::boolean("save_bed", "Write RUN/bed.gck when pouring and settling end: a bed for warm starts")
           .def(ParamValue(false)),
   };

@@ -73,8 +73,8 @@ class AorObserver final : public Observer {
 
   void on_step(const SimView& v) override {
     if (!drum_) return;
-    if (steady_ && steady_at_ < 0) {
-      probe(v);
+    if (steady_) {
+      probe(v);  // the series goes on after it became steady (aor_probes.csv)
       if (steady_at_ < 0) return;
     }
     const Real first = steady_ ? std::max(start_, steady_at_) : start_;
@@ -225,7 +225,8 @@ class AorObserver final : public Observer {
     } catch (const std::exception&) {
     }
     probes_.emplace_back(t, angle);
-    if (t + 0.5 * v.dt < window_) return;
+    if (!v.output_dir.empty()) write_probes(v.output_dir);
+    if (steady_at_ >= 0 || t + 0.5 * v.dt < window_) return;
     Real n = 0, st = 0, sa = 0, stt = 0, sta = 0;
     for (const auto& [pt, pa] : probes_)
       if (pt >= t - window_ - 0.5 * v.dt && std::isfinite(pa)) {
@@ -325,6 +326,13 @@ class AorObserver final : public Observer {
                        s.picture, why);
     }
     write_file_atomically(dir / "aor.csv", t);
+  }
+
+  // The running AOR series of the steadiness test (one row per probe; NaN where no valid fit).
+  void write_probes(const std::filesystem::path& dir) const {
+    std::string t = "run_time_s,aor_deg\n";
+    for (const auto& [pt, pa] : probes_) t += fmt::format("{:.6g},{:.6g}\n", pt, pa);
+    write_file_atomically(dir / "aor_probes.csv", t);
   }
 
   // One seed width at least, the paper's share of its drum's length (8.5 mm of 50 mm = 17 %), at most two seed

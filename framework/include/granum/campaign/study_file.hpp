@@ -11,6 +11,7 @@
 //   [[factors]] name = "A"  key = 'interactions."wheat-wheat".static_friction'  low = 0.15  high = 0.45
 //   [[responses]] name = "aor"  result = "aor.aor_mean_deg"
 //   [[goals]] response = "aor"  goal = "target"  target = 36.17
+//   [bed] warm_start = true   # pour one bed in the campaign folder (points/bed/bed.gck), start every point from it
 //   [analysis] model = "quadratic"
 #include <filesystem>
 #include <string>
@@ -49,6 +50,8 @@ struct StudySpec {
   study::Design design;            // coded, standard order (run order randomised when asked)
   std::string model = "quadratic";
   int replicates = 1;
+  bool warm_start = false;         // [bed] warm_start: one bed for every point
+  double bed_duration = 0.01;      // [bed] duration of the bed-making run, s
   int jobs = 1;
   long long seed = 1;
 };

@@ -168,8 +168,11 @@ class GRANUM_API Simulation final : public InsertionTarget {
   // Puts the bed's bodies into this (empty) simulation: shape classes, poses, velocities and angular momenta, the
   // time and step; the contact lists are rebuilt, without history. Inserters do not run after it. insert_initial()
   // then runs `settle_time` seconds (observers not yet started) so the bed adapts to this scenario's parameters.
+  // `perturb_speed` > 0 adds to every body a velocity of that size in a direction drawn from the scenario's seed:
+  // without it every run from one bed is the same run bit for bit whatever its seed (a warm start draws no other
+  // random number), and repeated design points would show no scatter at all.
   // Throws CheckpointError when the bed's shape classes or sphere layout differ from this scenario's.
-  void start_from_bed(const Bed& bed, Real settle_time);
+  void start_from_bed(const Bed& bed, Real settle_time, Real perturb_speed = 0);
   // FNV-1a hash of the bodies' positions, orientations, velocities and angular momenta plus time and step: two
   // runs with the same digest ended in the same state bit for bit.
   std::uint64_t state_digest() const;
