@@ -59,7 +59,7 @@ endif()
 message(STATUS "Granum MPI run farm: ${GRANUM_MPI_FOUND} (GRANUM_WITH_MPI=${GRANUM_WITH_MPI})")
 
 # std::sqrt is one instruction only without errno: with it, GCC adds a test and a library call for negative
-# arguments after every square root of the contact kernels (measured with the kernel changes of session 9,
+# arguments after every square root of the contact kernels (measured on the contact kernel,
 # docs/performance.md). Results are the same bit for bit (sqrt is correctly rounded either way); nothing in Granum
 # reads errno after a math function.
 add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-fno-math-errno>)

@@ -1,4 +1,4 @@
-# Granum benchmarks (issue 7). Not part of ctest: run them with benchmarks/run.sh (see docs/performance.md).
+# Granum benchmarks. Not part of ctest: run them with benchmarks/run.sh (see docs/performance.md).
 # The drum benchmarks run libgranum.so and the hertz_mindlin plugin, as `granum run` does.
 get_property(plugin_targets GLOBAL PROPERTY GRANUM_PLUGIN_TARGETS)
 foreach(bench drum_spheres drum_wheat)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds and runs the Granum benchmarks (issue 7); see docs/performance.md.
+# Builds and runs the Granum benchmarks; see docs/performance.md.
 #   benchmarks/run.sh [--quick] [--native] [--reps N] [BUILD_DIR]
 # --quick:  10 000 spheres only, 2000 timed steps (the full run is 20 000 steps at 10 000 and 60 000 spheres).
 # --native: build with -DGRANUM_NATIVE=ON (-march=native) in build-perf-native (default BUILD_DIR: build-perf).
@@ -37,10 +37,11 @@ echo "== OMP_WAIT_POLICY=$OMP_WAIT_POLICY native=$native; machine: $(nproc) core
 [[ $(nproc) -ge 2 ]] && "$bin/core_latency" | tee -a "$out.log"
 if [[ $quick == 1 ]]; then
   "$bin/drum_spheres" --sizes 10000 --threads "$threads" --steps 2000 --settle-steps 4000 | tee -a "$out.log"
-  "$bin/drum_wheat" --threads 1,2 --steps 300 --relax-steps 1500 | tee -a "$out.log"
+  "$bin/drum_wheat" --threads 1,2 --steps 1000 | tee -a "$out.log"
 else
   "$bin/drum_spheres" --sizes 10000,60000 --threads "$threads" --steps 20000 --settle-steps 5000 | tee -a "$out.log"
-  "$bin/drum_wheat" --threads 1,2 | tee -a "$out.log"
+  # the paper's drum as granum run makes it (the bed is poured once and cached in the build folder: about an hour)
+  "$bin/drum_wheat" --threads "$threads" | tee -a "$out.log"
 fi
 grep '^JSON ' "$out.log" | sed 's/^JSON //' >> "$out" || true
 rm -f "$out.log"

@@ -1,6 +1,11 @@
 # libgranum is built from modules. Each module is a static PIC library over framework/src/<module>/*.cpp so that
 # a unit test (and a developer) can build one module alone; libgranum.so links them all in whole.
 set(GRANUM_INCLUDE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/include")
+execute_process(COMMAND git -C "${CMAKE_SOURCE_DIR}" describe --always --dirty --abbrev=12
+                OUTPUT_VARIABLE GRANUM_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE git_rc)
+if(NOT git_rc EQUAL 0 OR GRANUM_GIT_COMMIT STREQUAL "")
+  set(GRANUM_GIT_COMMIT "unknown")
+endif()
 configure_file(include/granum/version.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/include/granum/version.hpp" @ONLY)
 
 function(granum_module name)

@@ -16,7 +16,7 @@ add_library(granum_catch_main OBJECT main.cpp)
 target_link_libraries(granum_catch_main PUBLIC Catch2::Catch2)
 
 set(GRANUM_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
-get_filename_component(GRANUM_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" ABSOLUTE)
+set(GRANUM_SHARE_DIR "${CMAKE_SOURCE_DIR}/share")  # the paper's tables: share/data/paper/
 
 # granum_unit_test(<module>): tests/unit/<module>/*.cpp -> test_<module>, linked against that module alone.
 function(granum_unit_test module)
@@ -29,7 +29,7 @@ function(granum_unit_test module)
   target_include_directories(test_${module} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")  # the shared test headers (reduced_size.hpp, ...)
   target_compile_definitions(test_${module} PRIVATE
     GRANUM_TEST_DATA_DIR="${GRANUM_TEST_DATA_DIR}"
-    GRANUM_SHARED_DIR="${GRANUM_SHARED_DIR}"
+    GRANUM_SHARE_DIR="${GRANUM_SHARE_DIR}"
     GRANUM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     GRANUM_BINARY_DIR="${CMAKE_BINARY_DIR}")
   # --warn NoTests: a ctest entry whose filter matches no test case fails instead of passing with nothing run (a

@@ -4,7 +4,7 @@
 # Outputs (JSON, terminal reports, SVG plots) go to examples/paper/out/.
 set -euo pipefail
 GRANUM=${1:-build/bin/granum}
-D=../shared/data/paper
+D=share/data/paper
 O=examples/paper/out
 mkdir -p "$O"
 

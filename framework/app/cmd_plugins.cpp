@@ -1,6 +1,9 @@
 // `granum plugins`: what is installed, and each plugin's parameters from its schema (the same schema that
 // validates scenarios), as terminal text or as the Markdown reference manual.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
 
 #include <cstdlib>
 #include <fstream>
@@ -56,6 +59,22 @@ std::string markdown(const Registry& reg) {
   return out;
 }
 
+// The kind as the user typed it ("walls" and "contacts" mean "wall" and "contact"), or an error with the known kinds.
+bool resolve_kind(std::string& kind) {
+  std::vector<std::string> kinds;
+  for (Kind k : all_kinds()) kinds.push_back(to_string(k));
+  if (std::find(kinds.begin(), kinds.end(), kind) != kinds.end()) return true;
+  if (kind.size() > 1 && kind.back() == 's' &&
+      std::find(kinds.begin(), kinds.end(), kind.substr(0, kind.size() - 1)) != kinds.end()) {
+    kind.pop_back();
+    return true;
+  }
+  const std::string m = closest_match(kind, kinds);
+  fmt::print(stderr, "error: unknown plugin kind '{}'{}; the kinds are {}\n", kind,
+             m.empty() ? "" : " (did you mean '" + m + "'?)", fmt::join(kinds, ", "));
+  return false;
+}
+
 }  // namespace
 
 int cmd_plugins(Args& a) {
@@ -79,7 +98,9 @@ int cmd_plugins(Args& a) {
       fmt::print(stderr, "usage: granum plugins show KIND NAME\n");
       return kBadInput;
     }
-    const std::string kind = a.next(), name = a.next();
+    std::string kind = a.next();
+    const std::string name = a.next();
+    if (!resolve_kind(kind)) return kBadInput;
     for (Kind k : all_kinds()) {
       if (kind != to_string(k)) continue;
       const auto* e = reg.find(k, name);
@@ -102,6 +123,11 @@ int cmd_plugins(Args& a) {
     return kBadInput;
   }
   std::string only = a.done() ? "" : a.next();
+  if (only == "--help" || only == "-h") {
+    fmt::print("usage: granum plugins [KIND] | plugins show KIND NAME | plugins --markdown [FILE]\n");
+    return kOk;
+  }
+  if (!only.empty() && !resolve_kind(only)) return kBadInput;
   for (Kind k : all_kinds()) {
     if (!only.empty() && only != to_string(k)) continue;
     auto names = reg.names(k);

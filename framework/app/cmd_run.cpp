@@ -14,6 +14,7 @@
 
 #include "cli_common.hpp"
 #include "granum/core/atomic_file.hpp"
+#include "granum/engine/build_isa.hpp"
 #include "granum/engine/checkpoint.hpp"
 #include "granum/engine/simulation.hpp"
 #include "granum/version.hpp"
@@ -91,9 +92,20 @@ void save_bed(const fs::path& out_dir, const std::string& scenario, const std::v
            sim.state().bodies.size());
 }
 
+std::uint64_t fnv1a(const std::string& s) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
 }  // namespace
 
 int cmd_run(Args& a, bool check_only, spdlog::logger& log) {
+  std::string command_line = "granum";
+  for (const auto& item : a.items) command_line += " " + item;
   std::string scenario;
   std::vector<Override> overrides;
   std::string output, restart;
@@ -182,17 +194,31 @@ int cmd_run(Args& a, bool check_only, spdlog::logger& log) {
       sc.start.fail("bed", bed->file.string() + ": " + why);
 
   fs::path out_dir;
+  bool replace_folder = false;
   if (!check_only) {
     if (!restart.empty() && output.empty()) {
       out_dir = ck.header.run_dir;  // continue in the run's own folder
     } else {
       out_dir = output.empty() ? fs::path("granum_run_" + fs::path(scenario).stem().string()) : fs::path(output);
       std::error_code ec;
-      if (fs::exists(out_dir, ec) && !fs::is_empty(out_dir, ec) && !force) {
-        fmt::print(stderr,
-                   "error: output folder '{}' is not empty; choose another with --output or overwrite with --force\n",
-                   out_dir.string());
-        return kBadInput;
+      if (fs::exists(out_dir, ec) && !fs::is_empty(out_dir, ec)) {
+        if (!force) {
+          fmt::print(stderr,
+                     "error: output folder '{}' is not empty; choose another with --output or overwrite with --force\n",
+                     out_dir.string());
+          return kBadInput;
+        }
+        // --force replaces a run folder as a whole (no stale pictures, frames or results beside the new run), and
+        // only a run folder: a mistyped --output must not empty an unrelated one
+        const bool run_folder = fs::exists(out_dir / "scenario.resolved.toml", ec) || fs::exists(out_dir / "results.json", ec) ||
+                                fs::exists(out_dir / "granum.log", ec);
+        if (!run_folder) {
+          fmt::print(stderr, "error: --force replaces Granum run folders only, and '{}' is not one (no "
+                             "scenario.resolved.toml, results.json or granum.log); choose another --output\n",
+                     out_dir.string());
+          return kBadInput;
+        }
+        replace_folder = true;
       }
     }
   }
@@ -213,6 +239,8 @@ int cmd_run(Args& a, bool check_only, spdlog::logger& log) {
     return kOk;
   }
 
+  if (replace_folder)  // the scenario, the bed and the setup are valid: only now is the old run removed
+    for (const auto& e : fs::directory_iterator(out_dir)) fs::remove_all(e.path());
   fs::create_directories(out_dir);
   if (restart.empty() || !fs::exists(out_dir / "scenario.resolved.toml"))
     write_file_atomically(out_dir / "scenario.resolved.toml", sc.resolved_toml());
@@ -220,6 +248,7 @@ int cmd_run(Args& a, bool check_only, spdlog::logger& log) {
   auto file_sink = std::make_shared<spdlog::sinks::basic_file_sink_mt>((out_dir / "granum.log").string(),
                                                                        restart.empty());
   log.sinks().push_back(file_sink);
+  log.flush_on(spdlog::level::trace);  // every line on disk at once: a killed run's log is complete up to its end
   if (restart.empty())
     log.info("granum run {} -> {}", scenario, out_dir.string());
   else
@@ -316,6 +345,13 @@ int cmd_run(Args& a, bool check_only, spdlog::logger& log) {
   res["bodies"] = sim.state().bodies.size();
   res["spheres"] = sim.state().spheres.size();
   res["state_digest"] = fmt::format("{:016x}", sim.state_digest());
+  res["provenance"] = {{"granum_version", GRANUM_VERSION_STRING},
+                       {"git_commit", GRANUM_GIT_COMMIT},
+                       {"command_line", command_line},
+                       {"threads", sim.threads()},
+                       {"seed", sc.simulation.integer("seed")},
+                       {"resolved_scenario_fnv1a", fmt::format("{:016x}", fnv1a(sc.resolved_toml()))},
+                       {"engine_build", engine_isa()}};
   if (!restart.empty()) res["restarted_from"] = restart;
   if (bed) {
     res["warm_start"] = {{"bed", bed->file.string()}, {"bed_time_s", bed->time},
@@ -324,7 +360,11 @@ int cmd_run(Args& a, bool check_only, spdlog::logger& log) {
   nlohmann::json named = nlohmann::json::object();
   for (const auto& [k, v] : sim.results()) named[k] = v;
   res["results"] = named;
-  const auto failures = sim.failures();
+  auto failures = sim.failures();
+  if (sim.pouring())  // the run ended before its pour: nothing measured on it describes a bed
+    failures.push_back(fmt::format("the run ended at t = {:.4g} s while still pouring ({} bodies in); make the run "
+                                   "longer, the pour faster or the count smaller",
+                                   sim.time(), sim.state().bodies.size()));
   res["failures"] = failures;
   write_file_atomically(out_dir / "results.json", res.dump(2) + "\n");
   fmt::print("results ({}):\n", (out_dir / "results.json").string());

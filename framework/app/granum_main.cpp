@@ -1,6 +1,8 @@
 // `granum`: a thin command line over libgranum. Exit codes: 0 ok, 2 bad input, 3 runtime failure.
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include <cstdio>
 #include <cstdlib>
 #include <unistd.h>
@@ -55,6 +57,13 @@ int main(int argc, char** argv) {
     std::string s = argv[i];
     if (s == "--log-level" && i + 1 < argc) {
       level = argv[++i];
+      // spdlog reads an unknown name as "off": a typo must not silence the run
+      static const char* known[] = {"trace", "debug", "info", "warn", "warning", "error", "critical", "off"};
+      if (std::find(std::begin(known), std::end(known), level) == std::end(known)) {
+        fmt::print(stderr, "granum: --log-level {}: expected trace, debug, info, warn, error, critical or off\n", level);
+        return cli::kBadInput;
+      }
+      if (level == "warning") level = "warn";
       continue;
     }
     a.items.push_back(s);

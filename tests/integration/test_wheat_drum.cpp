@@ -260,7 +260,7 @@ settle_energy_per_body = 0.0
   for (Index sh : bodies.shape) ++counts[static_cast<std::size_t>(sh)];
   // Table 4 (paper's percentages) from the shared data, by largest remainder: 9000 x 3.75 % = 337.5 -> the tie of
   // classes 1 and 7 goes to the lower index.
-  std::ifstream csv(fs::path(GRANUM_SHARED_DIR) / "data" / "paper" / "table4_seed_sizes.csv");
+  std::ifstream csv(fs::path(GRANUM_SHARE_DIR) / "data" / "paper" / "table4_seed_sizes.csv");
   REQUIRE(csv.good());
   std::string line;
   std::getline(csv, line);

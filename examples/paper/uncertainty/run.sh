@@ -5,7 +5,7 @@
 # Needs examples/paper/out/table9_fit.json and table10_fit.json (examples/paper/reproduce.sh writes them).
 set -euo pipefail
 GRANUM=${1:-build/bin/granum}
-D=../shared/data/paper
+D=share/data/paper
 U=examples/paper/uncertainty
 O=$U/out
 mkdir -p "$O"

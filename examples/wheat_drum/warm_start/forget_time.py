@@ -3,10 +3,13 @@
 
 For each bed (one per seed, poured at the scenario's own friction) and each new wheat-wheat static friction, a run
 starts from the bed with no settling and probes the AOR every probe_interval (observers.aor.steady = true writes
-the series to aor_probes.csv). The level the series forgets towards is the mean of its last `--tail` seconds; the
-forgetting time is the first probe time after which the running mean over `--window` seconds stays within `--tol`
-degrees of that level. Writes forget_time.csv (one row per run), forget_time.svg (the series, one colour per
-friction) and prints the largest forgetting time.
+the series to aor_probes.csv). Single probes scatter by several degrees, so the relaxation is fitted: a least-squares
+exponential AOR(t) = L + (A0 - L) exp(-t / tau) (tau on a grid, L and A0 linear), per run and over the mean series
+of all beds at one friction (the ensemble). The forgetting time is 3 tau (95 % of the jump forgotten). A second,
+model-free number: the first probe time after which the running mean over `--window` seconds stays within `--tol`
+degrees of the last `--tail` seconds' mean (empty when the scatter never allows it). Writes forget_time.csv (one row
+per run and one per friction's ensemble), forget_time.svg (the series, one colour per friction) and prints the
+largest 3 tau.
 
   forget_time.py GRANUM SCENARIO OUTDIR [--seeds 1,2,3] [--mu 0.05,0.5] [--duration 3.0] [--probe 0.05]
                  [--window 0.5] [--tail 1.0] [--tol 1.5] [--bed-duration S] [--threads 2] [--set key=value]...
@@ -30,6 +33,26 @@ def run(args, log):
         if subprocess.run([a.granum, "run"] + args + ["--threads", a.threads, "--force"] + sets, stdout=f,
                           stderr=subprocess.STDOUT).returncode != 0:
             sys.exit(f"forget_time: run failed, see {log}")
+
+def relax_fit(pts):
+    """Least squares of v = L + (A0 - L) exp(-t / tau) with L = the mean of the last --tail seconds (the level the
+    run forgets towards; fitting it too lets a small jump in large scatter run off to any tau): for each tau on a
+    grid up to half the run, A0 by linear least squares."""
+    t_end = pts[-1][0]
+    tail = [v for t, v in pts if t >= t_end - a.tail]
+    L = sum(tail) / len(tail)
+    best = None
+    k = 0
+    while True:
+        tau = 0.01 * 1.03 ** k
+        k += 1
+        if tau > 0.5 * t_end: break
+        e = [math.exp(-t / tau) for t, _ in pts]
+        s22 = sum(x * x for x in e)
+        A0 = L + sum(x * (v - L) for x, (_, v) in zip(e, pts)) / s22
+        sse = sum((v - (L + (A0 - L) * x)) ** 2 for x, (_, v) in zip(e, pts))
+        if best is None or sse < best[0]: best = (sse, tau, L, A0)
+    return best[1], best[2], best[3]
 
 rows, series = [], []
 seeds = [s for s in a.seeds.split(",")] if not a.bed else ["bed"]
@@ -64,10 +87,23 @@ for seed in seeds:
             if all(abs(running(u) - level) <= a.tol for u in starts[i:]):
                 forget = t - a.window  # the window that first stays at the level begins here
                 break
+        tau, L, A0 = relax_fit(pts)
         rows.append({"bed": seed, "mu": mu, "level_deg": round(level, 3), "first_probe_deg": round(pts[0][1], 3),
-                     "forget_time_s": None if forget is None else round(max(0.0, forget), 3),
+                     "fit_level_deg": round(L, 3), "fit_start_deg": round(A0, 3), "tau_s": round(tau, 3),
+                     "forget_3tau_s": round(3 * tau, 3),
+                     "stays_within_tol_s": None if forget is None else round(max(0.0, forget), 3),
                      "probes": len(pts), "run": os.path.relpath(rd, a.out)})
         series.append((mu, seed, pts))
+
+# The ensemble per friction: the mean series over the beds (probes at the same times), fitted the same way.
+for mu in sorted(set(m for m, _, _ in series), key=float):
+    runs = [p for m, _, p in series if m == mu]
+    n = min(len(p) for p in runs)
+    mean = [(runs[0][i][0], sum(p[i][1] for p in runs) / len(runs)) for i in range(n)]
+    tau, L, A0 = relax_fit(mean)
+    rows.append({"bed": f"mean of {len(runs)}", "mu": mu, "level_deg": None, "first_probe_deg": round(mean[0][1], 3),
+                 "fit_level_deg": round(L, 3), "fit_start_deg": round(A0, 3), "tau_s": round(tau, 3),
+                 "forget_3tau_s": round(3 * tau, 3), "stays_within_tol_s": None, "probes": n, "run": ""})
 
 with open(os.path.join(a.out, "forget_time.csv"), "w", newline="") as f:
     w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
@@ -101,9 +137,10 @@ for i, mu in enumerate(mus):
 svg.append(f'<text x="{m}" y="{m-20}">{os.path.basename(a.scenario)}: warm starts from beds poured at the scenario\'s own friction</text>')
 svg.append("</svg>")
 open(os.path.join(a.out, "forget_time.svg"), "w").write("\n".join(svg) + "\n")
-ft = [r["forget_time_s"] for r in rows]
-print(json.dumps(rows, indent=1))
-if any(f is None for f in ft):
-    print("forget_time: some series never settled at their level within the run; run longer")
-else:
-    print(f"forget_time: largest forgetting time {max(ft):.2f} s over {len(rows)} runs (tol {a.tol} deg, window {a.window} s)")
+for r in rows:
+    print(f"bed {r['bed']}, friction {r['mu']}: {r['fit_start_deg']:.1f} -> {r['fit_level_deg']:.1f} deg, tau "
+          f"{r['tau_s']:.3f} s, 3 tau {r['forget_3tau_s']:.2f} s, stays within {a.tol} deg after "
+          f"{r['stays_within_tol_s'] if r['stays_within_tol_s'] is not None else '-'} s")
+ens = [r["forget_3tau_s"] for r in rows if str(r["bed"]).startswith("mean")]
+print(f"forget_time: largest 3 tau of the ensembles {max(ens):.2f} s; of single runs "
+      f"{max(r['forget_3tau_s'] for r in rows if not str(r['bed']).startswith('mean')):.2f} s")

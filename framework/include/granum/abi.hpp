@@ -13,7 +13,7 @@
 #define GRANUM_ABI_VERSION 7  // 2: Observer/Inserter save_state/load_state; 3: ContactOut::energy; 4: Integrator ranges;
                                // 5: ContactBatch in blocks (ContactInBlock / ContactOutBlock);
                                // 6: ContactBatch::overwrite, ContactModelInfo::overwrites_outputs
-                               // 7: Observer::run_need (duration = "auto")
+                               // 7: Observer::run_need (duration = "auto"), SimView::pouring
 
 #define GRANUM_ABI_STR2(x) #x
 #define GRANUM_ABI_STR(x) GRANUM_ABI_STR2(x)

@@ -96,6 +96,10 @@ void Simulation::Impl::compute_time_step() {
     s.log->info("time step {:.4g} s = {:.1f} % of the Rayleigh time {:.4g} s (smallest sphere r = {:.4g} m, {}); "
                 "Hertz collision time of two such spheres at {:.3g} m/s: {:.4g} s ({:.0f} steps)",
                 dt, 100.0 * dt / t_rayleigh, t_rayleigh, rmin, m.name, v, tc, tc / dt);
+    if (dt > 0.30 * t_rayleigh * (1 + 1e-9))
+      s.log->warn("the time step is {:.0f} % of the Rayleigh time, above the 30 % EDEM and LIGGGHTS practice: contacts "
+                  "are resolved in fewer steps and the result (the AOR too) changes with dt",
+                  100.0 * dt / t_rayleigh);
   }
 }
 
@@ -953,6 +957,8 @@ void Simulation::Impl::fill_view() const {
   view.elastic_energy = elastic_energy;
   view.n_contacts = n_pp;
   view.n_wall_contacts = n_pw;
+  view.pouring = false;
+  for (const auto& ins : s.inserters) view.pouring = view.pouring || ins->active(time);
 }
 
 void Simulation::Impl::refresh_ins_hash() {
@@ -1360,6 +1366,7 @@ void Simulation::set_body_velocity(Index body, const Vec3& v, const Vec3& omega)
 }
 
 Real Simulation::time() const { return p_->time; }
+int Simulation::threads() const { return p_->threads; }
 long long Simulation::step_count() const { return p_->step; }
 Real Simulation::dt() const { return p_->dt; }
 Real Simulation::rayleigh_time() const { return p_->t_rayleigh; }

@@ -1,4 +1,4 @@
-// Hertz–Mindlin (no slip) with rolling resistance, EDEM semantics (PHYSICS.md §0–§2): the fused preset
+// Hertz–Mindlin (no slip) with rolling resistance, EDEM semantics (docs/physics.md §0–§2): the fused preset
 // `hertz_mindlin` and its slot models for `composite` contacts.
 #include <memory>
 

@@ -2,7 +2,7 @@
 // a box (default: the drum's bounding box), all at the start, then lets them settle. The number of bodies is fixed
 // by `count`, by `target_mass`, or by `fill_fraction` (fraction of the drum/box volume the settled bed should occupy,
 // converted to a count with `assumed_solid_fraction`). The achieved fill level and solid fraction of the SETTLED
-// bed are reported by observer/regime (PHYSICS.md §9: 9000 paper seeds cannot fill only half the drum).
+// bed are reported by observer/regime (docs/physics.md §9: 9000 paper seeds cannot fill only half the drum).
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 

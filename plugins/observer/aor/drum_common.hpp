@@ -1,6 +1,6 @@
 #pragma once
 // Shared by the drum observers (aor, regime; header-only, anonymous namespace: nothing is exported): the drum wall
-// and its analysis frame, the sphere arrays as spans, and the bed metrics of PHYSICS.md §9 — the fill level
+// and its analysis frame, the sphere arrays as spans, and the bed metrics of docs/physics.md §9 — the fill level
 // (fraction of the drum volume under the bed surface) and the bed's solid fraction.
 #include <fmt/format.h>
 

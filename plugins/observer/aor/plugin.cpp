@@ -1,4 +1,4 @@
-// observer/aor: the angle of repose as the paper measures it (granum/analysis/angle_of_repose.hpp, PHYSICS.md §9):
+// observer/aor: the angle of repose as the paper measures it (granum/analysis/angle_of_repose.hpp, docs/physics.md §9.3):
 // the particles in a slab next to the chosen drum end wall (default the base = the material side; thickness default
 // two widths of the widest seed), projected onto the cross-section, the free-surface profile digitised, its ends near
 // the shell trimmed, a least-squares line fitted, AOR = atan |slope|. `samples` pictures `interval` apart from
@@ -221,7 +221,7 @@ class AorObserver final : public Observer {
     Real angle = std::nan("");
     try {
       const AorResult r = measure_angle_of_repose(v.state->spheres.x, v.state->spheres.radius, f, options_for(v, f, th));
-      if (r.ok) angle = r.angle_deg;
+      if (r.ok && !v.pouring) angle = r.angle_deg;
     } catch (const std::exception&) {
     }
     probes_.emplace_back(t, angle);
@@ -261,6 +261,10 @@ class AorObserver final : public Observer {
     } catch (const std::exception& e) {
       s.r.ok = false;
       s.r.message = e.what();
+    }
+    if (v.pouring) {  // a bed still being poured has no angle of repose yet, whatever its profile looks like
+      s.r.ok = false;
+      s.r.message = fmt::format("the bed is still being poured ({} bodies so far)", v.state->bodies.size());
     }
     const std::size_t k = taken_.size() + 1;
     if (fill_ < 0) {  // the bed at the first sample (after pouring/settling, in the steady state)

@@ -3,7 +3,7 @@
 // `interval` (flat = rolling; S-shaped = cascading; bowed or scattered = not rolling) from the profile of a slab at
 // mid-length (classify_drum_surface: the profile next to the shell is dropped and deviations below the grain size are
 // roughness, so a small drum's rolling bed is not called curved). Warns when the regime is not rolling. Also reports
-// the settled bed (PHYSICS.md §9): the fill level (fraction of the drum volume under the bed surface) and the solid
+// the settled bed (docs/physics.md §9): the fill level (fraction of the drum volume under the bed surface) and the solid
 // fraction — whichever the scenario did not fix.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>

@@ -1,5 +1,5 @@
 // shape/multisphere_axial: the paper's wheat seed, a clump of collinear spheres (granum/geometry/multisphere_axial.hpp).
-// Reading of the paper (PHYSICS.md §3.1, §9; an assumption, configurable): a central sphere of diameter = seed width
+// Reading of the paper (docs/physics.md §3.1, §9; an assumption, configurable): a central sphere of diameter = seed width
 // W and, on each side, three spheres of diameters W − 0.30, W − 0.80, W − 1.60 mm, equally spaced so that the outer
 // sphere surfaces span the seed length L. Size classes with number fractions come from a seed catalogue (default
 // share/seeds/wheat_ak58.toml = the paper's Table 4), or one class from `length`/`width`, or one explicit clump

@@ -1,4 +1,4 @@
-// Froude number and regime windows (PHYSICS.md §5.2) and the surface-shape indicator.
+// Froude number and regime windows (docs/physics.md §5.2) and the surface-shape indicator.
 #include <catch2/catch.hpp>
 
 #include <algorithm>

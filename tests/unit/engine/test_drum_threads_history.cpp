@@ -497,7 +497,7 @@ TEST_CASE("time step above the Rayleigh time is refused", "[engine]") {
   s2.contact = model(HMNone{});
   s2.dt_rayleigh_fraction = 0.3;
   Simulation sim(std::move(s2));
-  // PHYSICS.md §4: T_R = 2.18e-5 s for the smallest wheat sphere, 30 % = 6.54e-6 s
+  // docs/physics.md §4: T_R = 2.18e-5 s for the smallest wheat sphere, 30 % = 6.54e-6 s
   CHECK(sim.rayleigh_time() == Approx(2.18e-5).epsilon(0.01));
   CHECK(sim.dt() == Approx(6.54e-6).epsilon(0.01));
 }

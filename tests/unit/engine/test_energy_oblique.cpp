@@ -12,7 +12,7 @@ using namespace granum::test;
 
 TEST_CASE("energy is conserved with e = 1, mu = 0 and velocity Verlet", "[engine][verification]") {
   // Reference: an elastic frictionless system conserves kinetic energy between collisions; velocity Verlet keeps
-  // the error at O((dt/t_c)^2) per collision without drift (PHYSICS.md §5.3). Criterion: |E - E0|/E0 < 1e-4 over
+  // the error at O((dt/t_c)^2) per collision without drift (docs/physics.md §5.3). Criterion: |E - E0|/E0 < 1e-4 over
   // 1e5 steps, measured at contact-free instants, with at least 50 collisions.
   SimulationSetup s;
   const Index mp = s.materials.add(material("p", 1e7, 0.3, 1000));
@@ -152,7 +152,7 @@ Oblique reference_oblique(Real theta_deg) {
 
 TEST_CASE("oblique impact, gross sliding: impulse ratio = mu (Chung & Ooi test 4)", "[engine][verification]") {
   // Reference: Coulomb sliding throughout: e_t = 1 - mu (1+e)/tan(theta) -> 0.783 (40 deg), 0.895 (60), 0.968 (80);
-  // omega_after = (5/2) mu (1+e) v_n / R (PHYSICS.md §5.1). Criterion: e_t 1 %, omega 2 %, J_t/J_n = mu 1 %.
+  // omega_after = (5/2) mu (1+e) v_n / R (docs/physics.md §5.1). Criterion: e_t 1 %, omega 2 %, J_t/J_n = mu 1 %.
   const Real mu = 0.092, e = 0.98, R = 2.5e-3, v = 3.9;
   for (Real th : {40.0, 60.0, 80.0}) {
     const Oblique o = engine_oblique(th);

@@ -65,7 +65,7 @@ Incline incline(Real tan_theta, bool clump, Law law, Real mu_s, Real mu_r, Real 
 
 TEST_CASE("3-sphere clump on an incline: at rest below tan(theta) = mu_s, slides above", "[engine][verification]") {
   // Reference: Coulomb: static for tan(theta) < mu_s; sliding block a = g (sin(theta) - mu_s cos(theta))
-  // (PHYSICS.md §5.2). Criterion: < 1 um creep over 0.2 s when static; a within 2 % when sliding.
+  // (docs/physics.md §5.2). Criterion: < 1 um creep over 0.2 s when static; a within 2 % when sliding.
   const Real mu = 0.3;
   const Incline stay = incline(0.25, true, HMNone{}, mu, 0);
   INFO("static: displacement " << stay.disp << " m");
@@ -79,7 +79,7 @@ TEST_CASE("3-sphere clump on an incline: at rest below tan(theta) = mu_s, slides
 }
 
 TEST_CASE("sphere with rolling/cdt on an incline: stays for tan(theta) < mu_r, rolls above", "[engine][verification]") {
-  // Reference: EDEM CDT with lever R (PHYSICS.md §5.2): a sphere rolling without slip accelerates at
+  // Reference: EDEM CDT with lever R (docs/physics.md §5.2): a sphere rolling without slip accelerates at
   // a = (5/7) g (sin(theta) - mu_r cos(theta)); below tan(theta) = mu_r the torque holds it (with the CDT chatter of
   // §2.4, amplitude mu_r F_n R dt / I: CDT has no restoring torque, so it creeps at the chatter scale
   // Delta v ~ mu_r g R dt / (1.4 R) ~ 3e-5 m/s here). Criteria: creep < 0.1 mm over 0.2 s (the rolling sphere
@@ -104,7 +104,7 @@ TEST_CASE("sphere with rolling/cdt on an incline: stays for tan(theta) < mu_r, r
 }
 
 TEST_CASE("rolling deceleration on a flat plane: a = -(5/7) mu_r g", "[engine][verification]") {
-  // Reference: PHYSICS.md §5.2: mu_r = 0.36 -> 2.52 m/s^2; from 0.5 m/s it stops after 0.198 s. Lever "com" (the
+  // Reference: docs/physics.md §5.2: mu_r = 0.36 -> 2.52 m/s^2; from 0.5 m/s it stops after 0.198 s. Lever "com" (the
   // EDEM default: |contact point - COM| = R - delta/2). Criterion: velocity at 0.1 s within 2 %, then at rest.
   const Real R = 2e-3, mur = 0.36;
   SimulationSetup s;

@@ -1,4 +1,4 @@
-// Verification (1): normal impact, sphere–sphere and sphere–wall, Hertz + damping (PHYSICS.md §1.2, §5.1).
+// Verification (1): normal impact, sphere–sphere and sphere–wall, Hertz + damping (docs/physics.md §1.2, §5.1).
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -78,9 +78,9 @@ Impact impact(Real R, Real E, Real nu, Real rho, Real v, Real e, bool clamp, boo
 
 TEST_CASE("normal impact: realised COR equals the input without the clamp (sphere-sphere and sphere-wall)",
           "[engine][verification]") {
-  // Reference: PHYSICS.md §1.2 — with gamma_n = -2 sqrt(5/6) beta sqrt(S_n m*) and the attractive tail allowed,
+  // Reference: docs/physics.md §1.2 — with gamma_n = -2 sqrt(5/6) beta sqrt(S_n m*) and the attractive tail allowed,
   // e_out = e for every e (checked there with RK4 to < 1e-6). Criterion: 1 %.
-  const Real R = 0.575e-3, G = 1.13e7, nu = 0.22, rho = 1370;  // the paper's wheat (PHYSICS.md §5.2)
+  const Real R = 0.575e-3, G = 1.13e7, nu = 0.22, rho = 1370;  // the paper's wheat (docs/physics.md §5.2)
   for (Real e : {0.2, 0.4, 0.6, 0.9}) {
     for (bool wall : {false, true}) {
       const Impact r = impact(R, 2 * G * (1 + nu), nu, rho, 0.5, e, false, wall);
@@ -93,8 +93,8 @@ TEST_CASE("normal impact: realised COR equals the input without the clamp (spher
   CHECK(eu.e_out == Approx(0.4).epsilon(0.01));
 }
 
-TEST_CASE("normal impact with the F_n >= 0 clamp follows the PHYSICS.md mapping", "[engine][verification]") {
-  // Reference: PHYSICS.md §1.2 (RK4 of the clamped ODE): e_in -> e_out 0.2 -> 0.325, 0.4 -> 0.472, 0.6 -> 0.632,
+TEST_CASE("normal impact with the F_n >= 0 clamp follows the clamp mapping of docs/physics.md §1.2", "[engine][verification]") {
+  // Reference: docs/physics.md §1.2 (RK4 of the clamped ODE): e_in -> e_out 0.2 -> 0.325, 0.4 -> 0.472, 0.6 -> 0.632,
   // 0.9 -> 0.902. Criterion: 2 %.
   const std::vector<std::pair<Real, Real>> map{{0.2, 0.325}, {0.4, 0.472}, {0.6, 0.632}, {0.9, 0.902}};
   for (auto [ein, eout] : map) {
@@ -107,7 +107,7 @@ TEST_CASE("normal impact with the F_n >= 0 clamp follows the PHYSICS.md mapping"
 }
 
 TEST_CASE("elastic contact duration matches the Hertz collision time", "[engine][verification]") {
-  // Reference: t_c = 2.87 (m*^2 / (R* E*^2 v))^(1/5) (PHYSICS.md §4; exact constant 2.868). Criterion: 3 %.
+  // Reference: t_c = 2.87 (m*^2 / (R* E*^2 v))^(1/5) (docs/physics.md §4; exact constant 2.868). Criterion: 3 %.
   for (bool wall : {false, true}) {
     const Impact r = impact(2e-3, 1e8, 0.3, 1500, 0.7, 1.0, false, wall);
     INFO("wall = " << wall << " t_c = " << r.t_c << " ref = " << r.t_ref);
@@ -117,7 +117,7 @@ TEST_CASE("elastic contact duration matches the Hertz collision time", "[engine]
 }
 
 TEST_CASE("Chung & Ooi tests 1-3: maximum overlap, force and duration", "[engine][verification]") {
-  // Reference: PHYSICS.md §5.1 table (Hertz, elastic; rigid wall for tests 2 and 3). Criterion: 2 %.
+  // Reference: docs/physics.md §5.1 table (Hertz, elastic; rigid wall for tests 2 and 3). Criterion: 2 %.
   struct Case { const char* name; Real R, E, nu, rho, v; bool wall; Real d_um, f_N, tc_us; };
   const std::vector<Case> cases{
       {"1 glass", 0.01, 48e9, 0.20, 2800, 20.0, false, 274.1, 10.70e3, 40.3},

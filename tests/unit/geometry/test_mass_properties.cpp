@@ -1,4 +1,4 @@
-// Union mass properties against closed forms (sphere, two-sphere lens) and the table of PHYSICS.md §3.1.
+// Union mass properties against closed forms (sphere, two-sphere lens) and the table of docs/physics.md §3.1.
 #include <catch2/catch.hpp>
 
 #include <chrono>

@@ -1,4 +1,4 @@
-// The paper's seed clumps against PHYSICS.md §3.1 (union volumes, masses, inertias) and the class counts.
+// The paper's seed clumps against docs/physics.md §3.1 (union volumes, masses, inertias) and the class counts.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -20,7 +20,7 @@ using granum::test::rel;
 struct Row {
   Real length_mm, width_mm, volume_mm3, mass_mg, i_axial, i_trans;
 };
-// PHYSICS.md §3.1 table (ρ = 1370 kg/m³), printed digits.
+// docs/physics.md §3.1 table (ρ = 1370 kg/m³), printed digits.
 const Row kTable[] = {
     {5.75, 2.75, 18.97, 26.0, 1.76e-11, 4.66e-11}, {6.00, 3.00, 24.14, 33.1, 2.69e-11, 6.73e-11},
     {6.25, 3.25, 30.11, 41.3, 3.97e-11, 9.42e-11}, {6.50, 3.50, 36.91, 50.6, 5.69e-11, 1.29e-10},
@@ -33,7 +33,7 @@ const Real kFractions[] = {3.75, 12.50, 32.50, 15.00, 25.00, 7.50, 3.75};  // Ta
 TEST_CASE("axial seed geometry follows the documented reading", "[seed]") {
   const AxialSeedGeometry g = axial_seed_geometry(5.75e-3, 2.75e-3);
   REQUIRE(g.positions.size() == 7);
-  CHECK(g.spacing == Approx(0.766667e-3).epsilon(1e-5));  // PHYSICS.md §3.1: s = 0.7667 mm
+  CHECK(g.spacing == Approx(0.766667e-3).epsilon(1e-5));  // docs/physics.md §3.1: s = 0.7667 mm
   CHECK(g.diameters[3] == Approx(2.75e-3));
   CHECK(g.diameters[0] == Approx(1.15e-3));
   CHECK(g.diameters[6] == Approx(1.15e-3));
@@ -42,7 +42,7 @@ TEST_CASE("axial seed geometry follows the documented reading", "[seed]") {
   CHECK_THROWS_AS(axial_seed_geometry(2e-3, 1.5e-3), std::invalid_argument);  // W − 1.6 mm < 0
 }
 
-TEST_CASE("the paper's seven seeds match the PHYSICS.md union table", "[seed]") {
+TEST_CASE("the paper's seven seeds match the union table of docs/physics.md §3.1", "[seed]") {
   Real weighted_mass = 0;
   double worst_ms = 0;
   for (std::size_t k = 0; k < 7; ++k) {
@@ -70,7 +70,7 @@ TEST_CASE("the paper's seven seeds match the PHYSICS.md union table", "[seed]") 
   }
   WARN("worst seed mass-property time " << worst_ms << " ms");
   CHECK(worst_ms < 1000);
-  CHECK(rel(weighted_mass * 1e6, 50.1) < 0.005);  // number-weighted mean mass, PHYSICS.md §3.1
+  CHECK(rel(weighted_mass * 1e6, 50.1) < 0.005);  // number-weighted mean mass, docs/physics.md §3.1
 }
 
 TEST_CASE("explicit template and asymmetric clump are put on principal axes", "[seed]") {

@@ -1,4 +1,4 @@
-// share/materials/*.toml must hold the paper's Table 5 exactly (reference: /work/shared/data/paper/table5_materials.csv).
+// share/materials/*.toml must hold the paper's Table 5 exactly (reference: share/data/paper/table5_materials.csv).
 #include <catch2/catch.hpp>
 
 #include <fstream>
@@ -7,7 +7,7 @@
 #include <toml++/toml.h>
 
 TEST_CASE("material files reproduce Table 5", "[share]") {
-  std::ifstream csv(std::string(GRANUM_SHARED_DIR) + "/data/paper/table5_materials.csv");
+  std::ifstream csv(std::string(GRANUM_SHARE_DIR) + "/data/paper/table5_materials.csv");
   REQUIRE(csv);
   std::string line;
   std::getline(csv, line);  // header: material,shear_modulus_Pa,ref,poisson_ratio,ref,density_kg_m3,ref

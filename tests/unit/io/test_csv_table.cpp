@@ -47,7 +47,7 @@ TEST_CASE("CSV errors carry file:line:column", "[io][csv]") {
 }
 
 TEST_CASE("the paper's tables parse", "[io][csv]") {
-  const CsvTable t = CsvTable::read(std::string(GRANUM_SHARED_DIR) + "/data/paper/table1_measured_aor.csv");
+  const CsvTable t = CsvTable::read(std::string(GRANUM_SHARE_DIR) + "/data/paper/table1_measured_aor.csv");
   CHECK(t.rows() == 40);
   CHECK(t.number(32, "aor_deg") == Approx(38.3));
 }

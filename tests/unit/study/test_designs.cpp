@@ -19,7 +19,7 @@ TEST_CASE("2-factor CCD with alpha = 2 and 5 centre points is the paper's Table 
   const Design d = central_composite(2, o);
   REQUIRE(d.runs() == 13);
   const Eigen::MatrixXd actual = coded_to_actual(d.coded, {0.15, 0.15}, {0.45, 0.45});
-  const auto t = granum::io::CsvTable::read(std::string(GRANUM_SHARED_DIR) + "/data/paper/table7_ccd_particle_particle.csv");
+  const auto t = granum::io::CsvTable::read(std::string(GRANUM_SHARE_DIR) + "/data/paper/table7_ccd_particle_particle.csv");
   REQUIRE(t.rows() == 13);
   for (std::size_t r = 0; r < 13; ++r) {
     INFO("std order " << r + 1);

@@ -33,7 +33,7 @@ TEST_CASE("one-way ANOVA: Montgomery Example 3.1 (plasma etch rate vs RF power)"
 
 namespace {
 OneWayAnova table1_anova(const std::string& tilt) {
-  const auto t = granum::io::CsvTable::read(std::string(GRANUM_SHARED_DIR) + "/data/paper/table1_measured_aor.csv");
+  const auto t = granum::io::CsvTable::read(std::string(GRANUM_SHARE_DIR) + "/data/paper/table1_measured_aor.csv");
   std::vector<std::string> g;
   std::vector<double> y;
   for (std::size_t r = 0; r < t.rows(); ++r)
@@ -60,7 +60,7 @@ TEST_CASE("Table 2 from Table 1: what the data give (the printed Table 2 is inco
   CHECK(matches_print(a45.f_crit, "3.23"));
 
   // Documented inconsistency: the printed Table 2 does not come from the printed Table 1.
-  const auto p = granum::io::CsvTable::read(std::string(GRANUM_SHARED_DIR) + "/data/paper/table2_oneway_anova_printed.csv");
+  const auto p = granum::io::CsvTable::read(std::string(GRANUM_SHARE_DIR) + "/data/paper/table2_oneway_anova_printed.csv");
   for (std::size_t r = 0; r < p.rows(); ++r) {
     const OneWayAnova& a = p.string(r, "tilt_angle_deg") == "90" ? a90 : a45;
     const std::string src = p.string(r, "source");

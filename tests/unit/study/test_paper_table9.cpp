@@ -1,4 +1,4 @@
-// Eq. 15 and Table 9 of the paper from Table 7, and Table 10 from Table 8 (see shared/data/paper/README.md).
+// Eq. 15 and Table 9 of the paper from Table 7, and Table 10 from Table 8 (see share/data/paper/README.md).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -133,7 +133,7 @@ TEST_CASE("equation in actual factors is the coded equation expanded", "[paper][
       for (const auto& [t, c] : eq) v += c * std::pow(a, t.powers[0]) * std::pow(b, t.powers[1]);
       CHECK(v == Approx(fit.model.predict(Eigen::Vector2d(a, b))).epsilon(1e-12));
     }
-  // PHYSICS.md 1.6: A = 0.15, B = 0.36 gives 36.14 with Eq. 15.
+  // docs/physics.md §1.6: A = 0.15, B = 0.36 gives 36.14 with Eq. 15.
   CHECK(fit.model.predict(Eigen::Vector2d(0.15, 0.36)) == Approx(36.14).margin(0.005));
 }
 

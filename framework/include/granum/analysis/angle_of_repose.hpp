@@ -1,5 +1,5 @@
 #pragma once
-// Angle of repose of a drum bed as the paper measures it (PHYSICS.md §9): particles in a slab next to the chosen end
+// Angle of repose of a drum bed as the paper measures it (docs/physics.md §9.3): particles in a slab next to the chosen end
 // wall (by default the base = the drum material side), projected onto the cross-section plane, the free-surface
 // profile digitised along the surface, the profile ends near the shell discarded, a least-squares line fitted, and
 // AOR = atan(|slope|) against the in-plane horizontal.

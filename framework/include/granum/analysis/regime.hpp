@@ -1,6 +1,6 @@
 #pragma once
 // Rotating-drum flow regime: Froude number and Mellmann's (2001, Powder Technol. 118:251) regime windows
-// (PHYSICS.md §5.2), plus a free-surface shape indicator: the AOR method assumes a flat (rolling) surface; a
+// (docs/physics.md §5.2), plus a free-surface shape indicator: the AOR method assumes a flat (rolling) surface; a
 // cascading bed has an S-shaped (kidney) surface; a bowed or stepped (scattered) surface is not rolling either.
 #include <optional>
 #include <span>

@@ -4,7 +4,7 @@
 // virtual call per contact. Write a law with
 // granum/kernels/batched_contact_model.hpp and the loop inlines and vectorises inside the plugin.
 //
-// Sign conventions (PHYSICS.md §0): n is the unit normal from j to i (for a wall contact, from the wall to the
+// Sign conventions (docs/physics.md §0): n is the unit normal from j to i (for a wall contact, from the wall to the
 // particle); overlap > 0; v_rel is the velocity of i's material point at the contact minus j's (negative v_rel·n on
 // approach); lever arms c_i = r_i − overlap/2 from each sphere centre to the contact point. The model writes the force
 // on i (j receives −force) and the torques about each SPHERE centre; the core moves them onto the clump bodies.

@@ -1,6 +1,6 @@
 #pragma once
 // Time integrators over batches of bodies (one virtual call per thread and step). Rotation integrates the angular
-// momentum L in the world frame and recovers omega = R I^-1 R^T L from the principal moments (PHYSICS.md §3.2), so
+// momentum L in the world frame and recovers omega = R I^-1 R^T L from the principal moments (docs/physics.md §3.2), so
 // gyroscopic terms of non-spherical clumps come out right.
 //
 // The engine runs a whole step in ONE OpenMP parallel region and calls pre_force / post_force from every thread of

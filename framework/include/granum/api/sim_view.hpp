@@ -40,6 +40,8 @@ struct SimView {
   // Energies at the last step (J): translational + rotational kinetic, elastic (approximate), contact count.
   Real kinetic_energy = 0, rotational_energy = 0, elastic_energy = 0;
   long long n_contacts = 0, n_wall_contacts = 0;
+  // An inserter still places bodies: the bed is being poured, and a measurement of it means nothing yet.
+  bool pouring = false;
 };
 
 }  // namespace granum

@@ -188,6 +188,7 @@ class GRANUM_API Simulation final : public InsertionTarget {
   // Sets the velocity and angular velocity (world) of the body at index `body` of state(); for tests and inserters.
   void set_body_velocity(Index body, const Vec3& v, const Vec3& omega);
   Real time() const;
+  int threads() const;  // the threads a step uses
   long long step_count() const;
   Real dt() const;
   Real rayleigh_time() const;  // of the smallest sphere

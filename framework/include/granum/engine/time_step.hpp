@@ -1,5 +1,5 @@
 #pragma once
-// Time-step estimates (PHYSICS.md §4; EDEM "estimate_simulation_time", LIGGGHTS fix check/timestep/gran).
+// Time-step estimates (docs/physics.md §4; EDEM "estimate_simulation_time", LIGGGHTS fix check/timestep/gran).
 #include "granum/core/types.hpp"
 #include "granum/export.hpp"
 

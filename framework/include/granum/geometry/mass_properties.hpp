@@ -1,6 +1,6 @@
 #pragma once
 // Mass properties of a rigid body made of overlapping spheres (a clump), computed from the UNION of the spheres:
-// overlapping volume is counted once (PHYSICS.md §3.1: the naive sum doubles the mass of the paper's seeds).
+// overlapping volume is counted once (docs/physics.md §3.1: the naive sum doubles the mass of the paper's seeds).
 #include <span>
 
 #include "granum/core/types.hpp"

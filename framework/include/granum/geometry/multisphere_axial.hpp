@@ -1,5 +1,5 @@
 #pragma once
-// The paper's seed model (PHYSICS.md §3.1, §9): 7 collinear spheres — a central sphere of diameter = seed width W and,
+// The paper's seed model (docs/physics.md §3.1, §9): 7 collinear spheres — a central sphere of diameter = seed width W and,
 // on each side, spheres with diameters W − 0.30, W − 0.80, W − 1.60 mm — equally spaced so that the outer sphere
 // surfaces span the seed length L. The paper says only "diameters decreased 0.30, 0.80, 1.60 mm from the central
 // sphere"; equal spacing and central diameter = W is our reading (self-consistent because L − W = 3.0 mm for every

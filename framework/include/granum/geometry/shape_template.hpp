@@ -1,6 +1,6 @@
 #pragma once
 // A rigid multi-sphere body template in its own body frame: centre of mass at the origin, body axes = principal
-// axes (EDEM requires this of multi-sphere templates, PHYSICS.md §3.1), so the engine can use a diagonal inertia.
+// axes (EDEM requires this of multi-sphere templates, docs/physics.md §3.1), so the engine can use a diagonal inertia.
 #include <span>
 #include <vector>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Material mixing shared by the contact laws (PHYSICS.md §1.1, EDEM / LIGGGHTS definitions):
+// Material mixing shared by the contact laws (docs/physics.md §1.1, EDEM / LIGGGHTS definitions):
 //   1/E* = (1-nu_i^2)/E_i + (1-nu_j^2)/E_j,   1/G* = (2-nu_i)/G_i + (2-nu_j)/G_j,   beta = ln e / sqrt(ln^2 e + pi^2).
 // R* and m* are per contact (ContactIn::r_eff, m_eff, filled by the engine from the touching spheres and the BODY masses).
 #include <cmath>

@@ -1,5 +1,5 @@
 #pragma once
-// normal/hertz (PHYSICS.md §0 step 3, §1.2; EDEM "Hertz-Mindlin (no slip)", LIGGGHTS normal_model_hertz.h):
+// normal/hertz (docs/physics.md §0 step 3, §1.2; EDEM "Hertz-Mindlin (no slip)", LIGGGHTS normal_model_hertz.h):
 //   a = sqrt(R* delta), S_n = 2 E* a, F_el = 4/3 E* a delta,
 //   gamma_n = -2 sqrt(5/6) beta sqrt(S_n m*) (>= 0), F_n = F_el - gamma_n v_n   (v_n = v_rel . n < 0 on approach).
 // The attractive tail near separation is allowed (EDEM/LIGGGHTS default: realised COR = e exactly); the option

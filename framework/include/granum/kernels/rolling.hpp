@@ -1,5 +1,5 @@
 #pragma once
-// Rolling resistance laws (PHYSICS.md §2).
+// Rolling resistance laws (docs/physics.md §2).
 //
 // rolling/cdt, semantics "edem" (EDEM standard / type A): tau_i = -mu_r |F_n| R_i w_i/|w_i| with w_i the spin of
 //   i's OWN body and R_i = ContactIn::arm_i (contact point -> body COM, lever "com") or the sphere radius (lever

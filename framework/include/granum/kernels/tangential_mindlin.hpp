@@ -1,5 +1,5 @@
 #pragma once
-// tangential/mindlin_no_slip (PHYSICS.md §0 step 4, §1.3–1.5; LIGGGHTS tangential_model_history.h semantics):
+// tangential/mindlin_no_slip (docs/physics.md §0 step 4, §1.3–1.5; LIGGGHTS tangential_model_history.h semantics):
 //   S_t = 8 G* sqrt(R* delta); history delta_t += v_t dt, then projected into the current tangent plane
 //   (delta_t -= (delta_t . n) n, no rescale); trial F_t = -S_t delta_t (TOTAL form: the current S_t times the whole
 //   stored displacement). If |F_t| > mu_s |F_n| (F_n incl. damping): F_t scaled to mu_s |F_n|, delta_t = -F_t / S_t,

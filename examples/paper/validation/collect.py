@@ -1,0 +1,50 @@
+#!/usr/bin/env python3
+"""Collects the full-scale validation runs (run_point.sh) into validation.csv and validation.md: Granum's AOR with
+its interval over the run's four pictures, the paper's EDEM result at the same point (Table 7: mean of its four
+columns, and their range) and the measured 90 deg target; the commit and the wall time of each run.
+
+  collect.py RUNS_DIR [RUNS_DIR ...]     (each a run folder of run_point.sh)
+"""
+import csv, json, math, os, subprocess, sys
+
+here = os.path.dirname(os.path.abspath(__file__))
+root = os.path.abspath(os.path.join(here, "../../.."))
+t7 = {(float(r["A"]), float(r["B"])): r for r in csv.DictReader(open(os.path.join(root, "share/data/paper/table7_ccd_particle_particle.csv")))}
+T975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571}
+rows = []
+for run in sys.argv[1:]:
+    res = json.load(open(os.path.join(run, "results.json")))
+    sc = open(os.path.join(run, "scenario.resolved.toml")).read()
+    def value(section, key):
+        import re
+        m = re.search(r'^\[' + re.escape(section) + r'\]\n((?:[^\[].*\n)*)', sc, re.M)
+        m2 = re.search(r'^' + key + r' = (.*)$', m.group(1), re.M)
+        return float(m2.group(1))
+    A = value('interactions.wheat-wheat', 'static_friction')
+    B = value('interactions.wheat-wheat', 'rolling_friction')
+    G = value('materials.wheat', 'shear_modulus')
+    r = res["results"]
+    samples = [float(s["aor_deg"]) for s in csv.DictReader(open(os.path.join(run, "aor.csv"))) if s["ok"] == "1"]
+    n = len(samples); m = sum(samples) / n
+    sd = math.sqrt(sum((x - m) ** 2 for x in samples) / (n - 1)) if n > 1 else float("nan")
+    h = T975.get(n - 1, 2.0) * sd / math.sqrt(n) if n > 1 else float("nan")
+    edem = t7.get((round(A, 2), round(B, 2)))
+    ecols = [float(edem[f"rep{k}_deg"]) for k in range(1, 5)] if edem else []
+    rows.append({"A": A, "B": B, "G_Pa": G, "granum_aor_deg": round(m, 2), "granum_ci95_lo": round(m - h, 2),
+                 "granum_ci95_hi": round(m + h, 2), "samples": n, "steady_at_s": round(r.get("aor.steady_at_s", float("nan")), 2),
+                 "edem_aor_deg": float(edem["average_deg"]) if edem else None,
+                 "edem_min_deg": min(ecols) if ecols else None, "edem_max_deg": max(ecols) if ecols else None,
+                 "difference_deg": round(m - float(edem["average_deg"]), 2) if edem else None,
+                 "simulated_s": round(res["simulated_time_s"] - res["warm_start"]["bed_time_s"], 3),
+                 "wall_s": round(res["wall_time_s"]), "threads": res["provenance"]["threads"],
+                 "commit": res["provenance"]["git_commit"], "run": os.path.basename(os.path.normpath(run))})
+with open(os.path.join(here, "validation.csv"), "w", newline="") as f:
+    w = csv.DictWriter(f, fieldnames=list(rows[0].keys())); w.writeheader(); w.writerows(rows)
+lines = ["| A | B | wheat G (Pa) | Granum AOR (°), 95 % interval of its 4 pictures | EDEM, Table 7 (°): mean [range of 4] | Granum − EDEM (°) | steady after (s) | simulated (s) | wall (s, threads) |",
+         "|---|---|---|---|---|---|---|---|---|"]
+for r in rows:
+    e = f"{r['edem_aor_deg']:.2f} [{r['edem_min_deg']:.2f}–{r['edem_max_deg']:.2f}]" if r["edem_aor_deg"] is not None else "not a Table 7 point"
+    d = f"{r['difference_deg']:+.2f}" if r["difference_deg"] is not None else "–"
+    lines.append(f"| {r['A']:.2f} | {r['B']:.2f} | {r['G_Pa']:.3g} | {r['granum_aor_deg']:.2f} ({r['granum_ci95_lo']:.2f}–{r['granum_ci95_hi']:.2f}) | {e} | {d} | {r['steady_at_s']} | {r['simulated_s']} | {r['wall_s']} ({r['threads']}) |")
+open(os.path.join(here, "validation.md"), "w").write("\n".join(lines) + "\n")
+print("\n".join(lines))

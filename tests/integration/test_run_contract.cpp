@@ -1,0 +1,113 @@
+// The run contract of `granum run` (README): a run that cannot mean anything fails, bad input is refused before
+// anything is written, a rerun with --force replaces its folder, and results.json says what made it.
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() /
+                     ("granum_test_contract_" + name + "_" +
+                      std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
+  fs::create_directories(d);
+  return d;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+int run_cli(const std::string& args, const fs::path& log) {
+  const std::string cmd = std::string("\"") + GRANUM_EXE + "\" " + args + " > \"" + log.string() + "\" 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+const std::string kDemo = std::string(GRANUM_SOURCE_DIR) + "/examples/wheat_drum/demo.toml";
+
+}  // namespace
+
+TEST_CASE("a run that ends while its pour goes on fails with exit 3, and its AOR samples are not valid", "[contract]") {
+  const fs::path d = temp_dir("pour");
+  // 250 seeds at 50 per second: the pour would take 5 s, the run is 0.6 s
+  const int rc = run_cli("run \"" + kDemo + "\" --output \"" + (d / "run").string() +
+                             "\" --set inserters.fill.rate=50.0 --set simulation.duration=0.6 --set observers.aor.start=0.2"
+                             " --set observers.aor.interval=0.1 --threads 1",
+                         d / "log.txt");
+  const std::string log = slurp(d / "log.txt");
+  INFO(log);
+  CHECK(rc == 3);
+  CHECK(log.find("while still pouring") != std::string::npos);
+  const auto j = nlohmann::json::parse(slurp(d / "run" / "results.json"));
+  CHECK(j["results"]["aor.samples"].get<double>() == 0);  // every sample was taken on a bed still being poured
+  CHECK(slurp(d / "run" / "aor.csv").find("still being poured") != std::string::npos);
+  CHECK_FALSE(j["failures"].empty());
+  fs::remove_all(d);
+}
+
+TEST_CASE("a rerun with --force replaces its run folder as a whole and refuses any other folder", "[contract]") {
+  const fs::path d = temp_dir("force");
+  const fs::path out = d / "run";
+  const std::string base = "run \"" + kDemo + "\" --output \"" + out.string() + "\" --threads 1 --set simulation.duration=0.3"
+                           " --set observers.aor.start=0.1 --set observers.aor.interval=0.05";
+  REQUIRE(run_cli(base, d / "log1.txt") == 0);
+  REQUIRE(fs::exists(out / "aor_sample_4.svg"));
+  // the rerun takes two samples: the old third and fourth pictures must not stay beside them
+  REQUIRE(run_cli(base + " --set observers.aor.samples=2 --force", d / "log2.txt") == 0);
+  CHECK(fs::exists(out / "aor_sample_2.svg"));
+  CHECK_FALSE(fs::exists(out / "aor_sample_3.svg"));
+  CHECK_FALSE(fs::exists(out / "aor_sample_4.svg"));
+  // a folder that is no run folder is never emptied
+  const fs::path other = d / "notes";
+  fs::create_directories(other);
+  std::ofstream(other / "thesis.tex") << "precious";
+  const int rc = run_cli("run \"" + kDemo + "\" --output \"" + other.string() + "\" --force", d / "log3.txt");
+  INFO(slurp(d / "log3.txt"));
+  CHECK(rc == 2);
+  CHECK(fs::exists(other / "thesis.tex"));
+  // bad input with --force leaves the old run as it was
+  const int rc4 = run_cli(base + " --force --set simulation.duration=-1", d / "log4.txt");
+  CHECK(rc4 == 2);
+  CHECK(fs::exists(out / "aor_sample_2.svg"));
+  fs::remove_all(d);
+}
+
+TEST_CASE("results.json names what made it, and bad thread counts and log levels are refused", "[contract]") {
+  const fs::path d = temp_dir("prov");
+  REQUIRE(run_cli("run \"" + kDemo + "\" --output \"" + (d / "run").string() + "\" --threads 2 --set simulation.duration=0.2"
+                  " --set observers.aor.start=0.15",
+                  d / "log.txt") == 0);
+  const auto j = nlohmann::json::parse(slurp(d / "run" / "results.json"));
+  const auto& p = j["provenance"];
+  CHECK(p["granum_version"].get<std::string>().size() > 0);
+  CHECK(p["git_commit"].get<std::string>().size() > 0);
+  CHECK(p["threads"].get<int>() == 2);
+  CHECK(p["seed"].get<long long>() == 20240501);
+  CHECK(p["command_line"].get<std::string>().find("--threads 2") != std::string::npos);
+  CHECK(p["resolved_scenario_fnv1a"].get<std::string>().size() == 16);
+  CHECK(p.contains("engine_build"));
+  CHECK(slurp(d / "run" / "granum.log").find("AOR =") != std::string::npos);
+  for (const std::string bad : {"--threads 99999", "--threads -1", "--set simulation.threads=5000"}) {
+    const int rc = run_cli("check \"" + kDemo + "\" " + bad, d / "bad.txt");
+    INFO(bad << ": " << slurp(d / "bad.txt"));
+    CHECK(rc == 2);
+  }
+  const int rc = run_cli("--log-level loud check \"" + kDemo + "\"", d / "bad.txt");
+  CHECK(rc == 2);
+  CHECK(slurp(d / "bad.txt").find("--log-level") != std::string::npos);
+  fs::remove_all(d);
+}
