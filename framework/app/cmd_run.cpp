@@ -76,6 +76,35 @@ struct CheckpointWriter {
   }
 };
 
+// What a run will cost: bodies, spheres, steps, and a wall-time estimate at the rate drum_wheat measured on the
+// paper's drum with 2 threads on the development machine (docs/performance.md); other machines scale it.
+void print_cost(const Scenario& sc, const Simulation& sim, bool warm) {
+  constexpr double kMeasuredRate = 2.4e7;  // sphere-steps/s, drum_wheat, 2 threads (docs/performance.md)
+  long long bodies = 0;
+  Real settle = 0;
+  for (const Instance& in : sc.inserters) {
+    if (in.params.has("count")) bodies += in.params.integer("count");
+    if (in.params.has("settle_energy_per_body") && !(in.params.real("settle_energy_per_body") > 0)) continue;  // no settling
+    if (in.params.has("max_settle_time")) settle = std::max(settle, in.params.real("max_settle_time"));
+    else if (in.params.has("count") && in.params.has("rate"))
+      settle = std::max(settle, static_cast<Real>(in.params.integer("count")) / in.params.real("rate") + 1.5);
+  }
+  if (warm) settle = sc.start.real("settle");
+  double spheres_per_body = 0, weight = 0;
+  for (const auto& e : sim.shapes()) {
+    spheres_per_body += e.fraction * static_cast<double>(e.shape.radii.size());
+    weight += e.fraction;
+  }
+  if (weight > 0) spheres_per_body /= weight;
+  const double spheres = static_cast<double>(bodies) * spheres_per_body;
+  const double steps = (settle + sc.run_duration()) / sim.dt();
+  fmt::print("cost: {} bodies, about {:.0f} spheres; {:.3g} steps ({:.3g} s {} + {:.3g} s {}) at dt = {:.3g} s; about {} "
+             "of wall time at {:.2g} sphere-steps/s (drum_wheat, 2 threads, docs/performance.md)\n",
+             bodies, spheres, steps, settle, warm ? "warm settling" : "pour and settle (at most)", sc.run_duration(),
+             sc.duration.automatic ? "run (at most: duration = auto)" : "run", sim.dt(),
+             fmt_duration(spheres * steps / kMeasuredRate), kMeasuredRate);
+}
+
 // RUN/bed.gck: a checkpoint of the poured bed, for warm starts (granum/engine/bed.hpp).
 void save_bed(const fs::path& out_dir, const std::string& scenario, const std::vector<Override>& overrides,
               const Scenario& sc, const Simulation& sim, spdlog::logger& log) {
@@ -236,6 +265,7 @@ int cmd_run(Args& a, bool check_only, spdlog::logger& log) {
     fmt::print("{}: OK ({} shape classes, {} walls, {} observers; dt = {:.3g} s = {:.0f} % of the Rayleigh time)\n",
                scenario, sim.shapes().size(), sim.walls().size(), sc.observers.size(), sim.dt(),
                100.0 * sim.dt() / sim.rayleigh_time());
+    print_cost(sc, sim, bed.has_value());
     return kOk;
   }
 

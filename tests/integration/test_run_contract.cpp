@@ -3,39 +3,19 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
-#include <sys/wait.h>
-
-#include <chrono>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
+
+#include "cli_run.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() /
-                     ("granum_test_contract_" + name + "_" +
-                      std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
-  fs::create_directories(d);
-  return d;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-int run_cli(const std::string& args, const fs::path& log) {
-  const std::string cmd = std::string("\"") + GRANUM_EXE + "\" " + args + " > \"" + log.string() + "\" 2>&1";
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
+fs::path temp_dir(const std::string& name) { return granum::test::fresh_temp_dir("granum_test_contract_" + name); }
+std::string slurp(const fs::path& p) { return granum::test::slurp_file(p); }
+int run_cli(const std::string& args, const fs::path& log) { return granum::test::run_granum_cli(args, log); }
 
 const std::string kDemo = std::string(GRANUM_SOURCE_DIR) + "/examples/wheat_drum/demo.toml";
 

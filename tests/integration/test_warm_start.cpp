@@ -4,110 +4,32 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
-#include <sys/wait.h>
-
-#include <chrono>
+#include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
+#include <vector>
 
+#include "cli_run.hpp"
 #include "reduced_size.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() /
-                     ("granum_test_warm_" + name + "_" +
-                      std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
-  fs::create_directories(d);
-  return d;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-int run_cli(const std::string& args, const fs::path& log) {
-  const std::string cmd = std::string("\"") + GRANUM_EXE + "\" " + args + " > \"" + log.string() + "\" 2>&1";
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
+fs::path temp_dir(const std::string& name) { return granum::test::fresh_temp_dir("granum_test_warm_" + name); }
+std::string slurp(const fs::path& p) { return granum::test::slurp_file(p); }
+int run_cli(const std::string& args, const fs::path& log) { return granum::test::run_granum_cli(args, log); }
 
 nlohmann::json results(const fs::path& run) { return nlohmann::json::parse(slurp(run / "results.json")); }
 
-const char* kDrum = R"(
-[simulation]
-duration = 1.2
-dt = "rayleigh:0.30"
-seed = 7
-threads = 2
-[materials.wheat]
-shear_modulus = 1.0e5
-poisson_ratio = 0.22
-density = 1370.0
-[materials.steel]
-shear_modulus = 8.23e10
-poisson_ratio = 0.30
-density = 7850.0
-[materials.acrylic]
-shear_modulus = 1.15e9
-poisson_ratio = 0.35
-density = 1385.0
-[interactions."wheat-wheat"]
-restitution = 0.40
-static_friction = 0.15
-rolling_friction = 0.36
-[interactions."wheat-steel"]
-restitution = 0.40
-static_friction = 0.40
-rolling_friction = 0.33
-[interactions."wheat-acrylic"]
-restitution = 0.40
-static_friction = 0.36
-rolling_friction = 0.29
-[contact]
-type = "hertz_mindlin"
-[integrator]
-type = "euler"
-[shapes.wheat]
-type = "multisphere_axial"
-material = "wheat"
-[walls.drum]
-type = "drum"
-inner_diameter = 0.050
-inner_length = 0.012
-plate_angle_deg = 90.0
-rpm = 15.0
-shell_material = "steel"
-base_material = "steel"
-cover_material = "acrylic"
-[inserters.fill]
-type = "rain"
-shape = "wheat"
-count = 150
-rate = 1500.0
-settle_energy_per_body = 0.0
-[observers.aor]
-type = "aor"
-start = 0.4
-samples = 3
-interval = 0.3
-pictures = false
-)";
 
 // The bed once for all test cases: 150 seeds poured and turned 1.2 s with wheat-wheat friction 0.15.
 const fs::path& bed_run() {
   static const fs::path dir = [] {
     const fs::path d = temp_dir("bed");
-    std::ofstream(d / "drum.toml") << kDrum;
+    fs::copy_file(fs::path(GRANUM_TEST_DATA_DIR) / "scenarios" / "warm_drum.toml", d / "drum.toml");
     const int rc = run_cli("run \"" + (d / "drum.toml").string() + "\" --output \"" + (d / "run").string() +
                               "\" --set start.save_bed=true",
                           d / "log.txt");

@@ -32,6 +32,8 @@ using nlohmann::json;
 
 const char* study_usage() {
   return R"(usage:
+  granum study run STUDY.toml [--resume] [--force] [--jobs N] [--threads N] [--output DIR] [--scenario FILE] [--set key=value]...
+                   a calibration campaign: every design point a granum run ([bed] warm_start: all from one bed)
   granum study fit DATA.csv --factors A,B --response COL[,COL2,...] [--model quadratic|linear|2fi|cubic|"A B AB A2"]
                    [--coded-low A=0.15,B=0.15 --coded-high A=0.45,B=0.45] [--replicates mean|all] [--average-by RUNCOL] [--average] [--name Y]
                    [--json OUT.json] [--csv ANOVA.csv] [--plot-dir DIR]
