@@ -1,5 +1,5 @@
 // How far apart two cores are: a cache line bounced between two threads pinned to cores A and B (default 0 and 1),
-// as round-trip time per exchange. On the 2-core development VM: 420-480 ns (docs/performance.md, session 8), i.e.
+// as round-trip time per exchange. On the 2-core development VM: 420-480 ns (docs/performance.md), i.e.
 // the cores share no last-level cache, so data that changes core each step (a contact's outputs, a sphere's
 // position) costs ~220 ns per cache line; cores that share one are ~50-100 ns apart. This is what decides how much a
 // second thread can give, and why the engine lets each thread compute its own bodies' contacts.

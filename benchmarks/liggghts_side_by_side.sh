@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Times LIGGGHTS-PUBLIC and Granum on the same rotating-drum bed on this machine, interleaved, and prints the
-# throughput ratio (issue 7: Granum >= 2x LIGGGHTS at 10 000 and 60 000 spheres, 1 and 2 workers).
+# throughput ratio (the target: Granum >= 2x LIGGGHTS at 10 000 and 60 000 spheres, 1 and 2 workers).
 #
 #   benchmarks/liggghts_side_by_side.sh [SPHERES=10000] [STEPS=5000] [REPS=3]
 #

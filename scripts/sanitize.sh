@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# AddressSanitizer + UndefinedBehaviorSanitizer pass over a reduced test set (issue 8, CI quality gates), in its own
+# AddressSanitizer + UndefinedBehaviorSanitizer pass over a reduced test set (CI quality gates), in its own
 # build folder build-asan (the project option GRANUM_SANITIZE adds -fsanitize=address,undefined to every target,
 # framework, plugins and tests alike). Called by scripts/test.sh; exits non-zero on a build error, a failing test or
 # any sanitizer report (UBSan is built with -fno-sanitize-recover, ASan aborts by default).

@@ -33,7 +33,7 @@ function(granum_unit_test module)
     GRANUM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     GRANUM_BINARY_DIR="${CMAKE_BINARY_DIR}")
   # --warn NoTests: a ctest entry whose filter matches no test case fails instead of passing with nothing run (a
-  # ';' in a test name made ctest split it into two such entries: three tests ran nowhere until session 12).
+  # ';' in a test name made ctest split it into two such entries: three tests ran nowhere ).
   catch_discover_tests(test_${module} TEST_PREFIX "${module}: " EXTRA_ARGS --warn NoTests
                        PROPERTIES LABELS "unit;${module}")
 endfunction()

@@ -1,4 +1,4 @@
-# libFuzzer targets (issue 8). Built by scripts/fuzz.sh, which configures the whole project with clang++-14 in
+# libFuzzer targets. Built by scripts/fuzz.sh, which configures the whole project with clang++-14 in
 # build-fuzz and includes tests/fuzz/fuzz_hook.cmake right after project(): that file adds
 # -fsanitize=fuzzer-no-link,address,undefined to every target (framework and plugins: coverage and sanitizers
 # everywhere) and includes this file at the end of the top-level CMakeLists.txt (as an include, so paths are

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The simulation-backed trace on data with an undeclared effect (issue 6), through real runs of a tiny drum
+# The simulation-backed trace on data with an undeclared effect, through real runs of a tiny drum
 # (tests/data/trace_sim/drum.toml, about a second a run):
 #   "measured" data = the drum at grain-grain friction A = 0.5 with the y plate rougher than declared (grain-y
 #   static friction 0.45 instead of 0.2), 4 seeds per plate material (w, x, y, z): the seeds' scatter is the noise.

@@ -1,4 +1,4 @@
-// The malformed-input corpus generated mechanically from every plugin's parameter schema (issue 8, "Bad input, all
+// The malformed-input corpus generated mechanically from every plugin's parameter schema ("Bad input, all
 // of it"). Every plugin found in the build's plugin folder is loaded; for every parameter of its schema (nested
 // table fields included, and the material / pair parameters its contact model declares) bad scenarios are written
 // into a temporary folder, each `extends`-ing the valid tests/data/scenarios/small_drum.toml and placing the plugin
@@ -414,7 +414,7 @@ struct KnownGap {
 };
 const std::vector<KnownGap> kKnownGaps = {
     // none left: the `wall` of aor/mass_check/regime/random/rain and the `shape` of the inserters are declared with
-    // ParamSpec::names_a(...) and checked by `granum check` (session 2)
+    // ParamSpec::names_a(...) and checked by `granum check`
 };
 
 bool ends_with(const std::string& s, const std::string& suffix) {

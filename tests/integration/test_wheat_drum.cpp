@@ -1,4 +1,4 @@
-// Wheat-drum plugins end to end (issue 5): the real shape/inserter/observer plugins through scenarios, mostly via
+// Wheat-drum plugins end to end: the real shape/inserter/observer plugins through scenarios, mostly via
 // the granum executable (std::system, --output in a temporary folder, results.json read back).
 //
 // The small drum of these tests is NOT the paper's: 50 mm x 12 mm, 150 seeds of the Table-4 classes poured in,

@@ -1,4 +1,4 @@
-// Instability detection (issue 8). A DEM run that goes unstable usually does so in one of four ways, each with a
+// Instability detection. A DEM run that goes unstable usually does so in one of four ways, each with a
 // typical cause, and the error says which: a non-finite state (time step far above the stable one), an overlap
 // deeper than a fraction of the radius (contacts too soft for the load or impact speed, or too large a step), a
 // body outside the domain (it tunnelled through a wall), or the kinetic energy jumping far beyond what gravity can

@@ -44,7 +44,7 @@ inline bool isotropic(const Vec3& I) { return I.x() == I.y() && I.y() == I.z(); 
 // dependency chains: ~12 % of a drum step); the exported functions below wrap them.
 // omega = R diag(1/I) R^T L with the two rotations done on the quaternion (q^-1 L q, then back), the inverse
 // moments computed once per body and step instead of three divisions per call. On its own this changed nothing
-// measurable (BM_ClumpEuler); the grouping in rotate_range is what pays (docs/performance.md, session 6).
+// measurable (BM_ClumpEuler); the grouping in rotate_range is what pays (docs/performance.md).
 [[gnu::always_inline]] inline Vec3 omega_from_inverse(const Quat& q, const Vec3& inv_I, const Vec3& L) {
   return q * (q.conjugate() * L).cwiseProduct(inv_I);
 }

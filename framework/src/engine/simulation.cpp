@@ -652,7 +652,7 @@ void Simulation::Impl::assign_chunks(int team_threads) {
   // a step: integration, sphere update, reduction). Wall slots follow the pairs; their chunks go to the last thread.
   // An equal split of the bodies instead left thread 0 with 1.6x the slots of thread 1 in drum_spheres: a pair is
   // listed under the sphere of the lower body id, and ids ascend along the renumbered order.
-  constexpr Real kSphereWork = 1.5;  // slots' worth of work per sphere (1-thread drum_spheres profile, session 8)
+  constexpr Real kSphereWork = 1.5;  // slots' worth of work per sphere (1-thread drum_spheres profile)
   const std::size_t nt = static_cast<std::size_t>(team_threads), nb = st.bodies.size(), ns = st.spheres.size();
   const std::size_t np = P(), nsl = nslots();
   // the first sphere of chunk c's slots, and the work before it

@@ -128,7 +128,7 @@ struct Simulation::Impl {
   // The step's work split (assign_chunks, at each force pass after a rebuild): thread t computes contact chunks
   // [chunk_begin[t], chunk_begin[t + 1]) and owns bodies [body_split[t], body_split[t + 1]) (drift, sphere update,
   // reduction, kick), the bodies whose pairs those chunks hold. The two cores of the development machine are
-  // ~220 ns apart for a cache line (docs/performance.md, session 8): chunks handed out dynamically moved the contact
+  // ~220 ns apart for a cache line (docs/performance.md): chunks handed out dynamically moved the contact
   // outputs, histories and sphere data between the cores every step; now each stays with its owner. Built for a
   // team of owner_team() threads; a team of another size takes dynamic chunks and equal body shares.
   std::vector<std::size_t> chunk_begin, body_split;

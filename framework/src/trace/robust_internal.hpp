@@ -1,5 +1,5 @@
 #pragma once
-// Internal pieces of the robustness checks of the trace (issue 9, "a trace that does not fool itself"): score
+// Internal pieces of the robustness checks of the trace ("a trace that does not fool itself"): score
 // screen, Holm, confounding, influence, outlying runs, pseudo-replication, heteroscedasticity, unexplained
 // discrepancy. Each lives in its own source file; trace.cpp only sequences them.
 #include <vector>

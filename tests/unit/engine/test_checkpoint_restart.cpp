@@ -1,4 +1,4 @@
-// Checkpoint/restart (issue 8): a simulation restored from a checkpoint ends bit for bit as the uninterrupted one
+// Checkpoint/restart: a simulation restored from a checkpoint ends bit for bit as the uninterrupted one
 // (also with another thread count); corrupt, truncated, foreign and mismatched checkpoints are refused with a clear
 // error. The end-to-end test with a real kill -9 is tests/integration/checkpoint_restart.sh.
 #include <boost/crc.hpp>

@@ -131,7 +131,7 @@ TEST_CASE("rolling deceleration on a flat plane: a = -(5/7) mu_r g", "[engine][v
 
 TEST_CASE("clump of two overlapping equal spheres: union mass and axial inertia", "[engine][verification]") {
   // Reference: exact union of two spheres (r, centre distance d): V = 2 (4/3 pi r^3) - pi (4r + d)(2r - d)^2 / 12;
-  // axial inertia by exact integration of discs, I = rho pi/2 int a(z)^4 dz. Criterion: 1 % (issue 3, test 5).
+  // axial inertia by exact integration of discs, I = rho pi/2 int a(z)^4 dz. Criterion: 1 % (test 5).
   const Real r = 1e-3, d = 1.2e-3, rho = 1000;
   SimulationSetup s;
   s.materials.add(material("p", 1e7, 0.3, rho));

@@ -150,7 +150,7 @@ TEST_CASE("paper 90°: A identified, B not, and MCMC agrees with grid quadrature
     CHECK(rep.parameters[0].profile.high > 0.332);
     CHECK(rep.parameters[0].profile.high < 0.45);
   }
-  // At the paper's point the AOR gradient is ~95 °/unit in A vs ~4 °/unit in B (issue 9): B's sensitivity ratio
+  // At the paper's point the AOR gradient is ~95 °/unit in A vs ~4 °/unit in B: B's sensitivity ratio
   // at the MAP is small wherever on the ridge the MAP lies (the gradient ratio varies along the line).
   CHECK(rep.parameters[0].sensitivity_ratio == 1.0);
   CHECK(rep.parameters[1].sensitivity_ratio < 0.3);

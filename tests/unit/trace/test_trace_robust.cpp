@@ -1,4 +1,4 @@
-// "A trace that does not fool itself" (issue 9): each robustness behaviour against a known truth, with its error
+// "A trace that does not fool itself": each robustness behaviour against a known truth, with its error
 // rate measured over many seeds. Bounds are binomial: for a procedure whose rate is exactly p the bound is
 // exceeded with the probability stated next to it (seeds are fixed, so every outcome is deterministic).
 // GRANUM_TEST_REDUCED=1 (the sanitizer pass): 1/25 of the seeds walk the same code and the rate bounds are not

@@ -36,7 +36,7 @@ struct Progress {
   long long n_contacts = 0;
 };
 
-// Instability detection (issue 8): every `every` steps, and before every checkpoint, the engine checks for
+// Instability detection: every `every` steps, and before every checkpoint, the engine checks for
 // non-finite state, a body outside the domain, an overlap deeper than `max_overlap_fraction` of the sphere radius,
 // and a kinetic-energy jump; a failed check throws SimulationError naming the step, the body, its position and the
 // likely cause, so no checkpoint of a broken state is ever written.

@@ -1,5 +1,5 @@
 #pragma once
-// The simulation-backed trace (issue 6): the model is a scenario, run by the engine. Declared parameters are
+// The simulation-backed trace: the model is a scenario, run by the engine. Declared parameters are
 // calibrated to measured conditions, the residual is tested against replicate noise (of the measurements AND of
 // the simulations), candidate effects are scenario changes whose sensitivity signatures come from finite
 // differences through runs, the best candidate is added only if it improves leave-one-condition-out error, and

@@ -1,5 +1,5 @@
 #pragma once
-// The trace loop at the surrogate level (issue 6): fit the declared model, test its residual against replicate
+// The trace loop at the surrogate level: fit the declared model, test its residual against replicate
 // noise, trace the residual to candidate effects, add the best one only if it improves leave-one-condition-out
 // error, and report the error before and after. Every step's numbers are kept in TraceResult so that the JSON,
 // Markdown and SVG writers (trace_report.hpp) only format.
@@ -20,7 +20,7 @@ struct TraceOptions {
   double collinear_cos = 0.95;         // |cos| of two signatures above which the candidates are not separable
   double ambiguous_delta_bic = 2.0;    // a not-separable rival within this much BIC makes the attribution ambiguous
   double level = 0.95;                 // of strength intervals
-  // Robustness (issue 9, "a trace that does not fool itself"; docs/trace.md).
+  // Robustness ("a trace that does not fool itself"; docs/trace.md).
   int confirm_max = 12;                // joint refits for at most this many candidates, best score statistic first
   bool influence_check = true;         // the evidence must survive deleting the most influential run (Cook's D)
   double vif_limit = 10.0;             // a linear candidate with VIF >= this vs the declared terms is confounded
