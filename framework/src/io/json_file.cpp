@@ -31,11 +31,14 @@ nlohmann::json read_json(const std::filesystem::path& path) {
     }
     std::string msg = e.what();
     // Drop nlohmann's own "[json.exception.parse_error.101] parse error at line 1, column 2: " prefix.
-    if (auto p = msg.find(": "); p != std::string::npos && msg.rfind("[json.exception", 0) == 0) {
-      auto q = msg.find(": ", p + 2);
-      msg = q != std::string::npos ? msg.substr(q + 2) : msg.substr(p + 2);
+    // (the position is given in our own form; the rest says what was wrong, e.g. "syntax error while parsing value -
+    // invalid literal; last read: 'A'")
+    if (msg.rfind("[json.exception", 0) == 0) {
+      const auto at = msg.find("column ");
+      const auto p = msg.find(": ", at == std::string::npos ? 0 : at);
+      if (p != std::string::npos) msg = msg.substr(p + 2);
     }
-    throw std::runtime_error(fmt::format("{}:{}:{}: error: {}", path.string(), line, col, msg));
+    throw std::runtime_error(fmt::format("{}:{}:{}: error: not valid JSON: {}", path.string(), line, col, msg));
   }
 }
 

@@ -33,10 +33,10 @@ std::string format_anova_table(const ResponseSurfaceFit& fit) {
 
 std::string format_fit_statistics(const ResponseSurfaceFit& fit) {
   return fmt::format(
-      "Std. Dev. {:>10.4f}     R²            {:>8.4f}\n"
-      "Mean      {:>10.4f}     Adjusted R²   {:>8.4f}\n"
-      "C.V. %    {:>10.4f}     Predicted R²  {:>8.4f}\n"
-      "PRESS     {:>10.4f}     Adeq Precision{:>8.4f}\n",
+      "Std. Dev. {:>10.4f}     R²              {:>10.4f}\n"
+      "Mean      {:>10.4f}     Adjusted R²     {:>10.4f}\n"
+      "C.V. %    {:>10.4f}     Predicted R²    {:>10.4f}\n"
+      "PRESS     {:>10.4f}     Adeq Precision  {:>10.4f}\n",
       fit.std_dev, fit.r2, fit.mean, fit.adj_r2, fit.cv_percent, fit.pred_r2, fit.press, fit.adeq_precision);
 }
 

@@ -156,8 +156,11 @@ int cmd_fit(const Args& a) {
   const io::CsvTable t = io::CsvTable::read(a.input);
   const auto factors = split(need(a, "factors"), ',');
   const auto responses = split(need(a, "response"), ',');
-  for (const auto& f : factors)
-    if (f.empty()) throw UsageError("--factors: empty factor name");
+  for (std::size_t i = 0; i < factors.size(); ++i) {
+    if (factors[i].empty()) throw UsageError("--factors: empty factor name");
+    for (std::size_t j = 0; j < i; ++j)
+      if (factors[j] == factors[i]) throw UsageError(fmt::format("--factors: '{}' is given twice", factors[i]));
+  }
   std::vector<std::size_t> fcol, rcol;
   for (const auto& f : factors) fcol.push_back(t.column_index(f));
   for (const auto& r : responses) rcol.push_back(t.column_index(r));
@@ -204,6 +207,10 @@ int cmd_fit(const Args& a) {
   Eigen::MatrixXd X(static_cast<long>(xs.size()), static_cast<long>(factors.size()));
   for (std::size_t i = 0; i < xs.size(); ++i) X.row(static_cast<long>(i)) = xs[i].transpose();
   Eigen::VectorXd Y = Eigen::Map<Eigen::VectorXd>(ys.data(), static_cast<long>(ys.size()));
+  // A constant response has nothing to fit: its "significant" statistics would be rounding noise.
+  if (Y.size() > 0 && Y.maxCoeff() - Y.minCoeff() <= 1e-9 * std::max(1.0, Y.cwiseAbs().maxCoeff()))
+    throw UsageError(fmt::format("the response is constant ({} values, all {:.12g} to rounding): nothing to fit",
+                                 Y.size(), Y(0)));
   if (has_flag(a, "average")) {
     // Mean per distinct design point (replicated centre runs collapse into one point: no pure error left).
     const auto g = replicate_groups(X);

@@ -123,6 +123,10 @@ TraceSpec parse_cli(const std::vector<std::string>& args) {
 
 void run_trace_spec(const TraceSpec& spec) {
   const TraceData data = read_trace_data(spec.data);
+  // A constant response has no residual to trace: any test on it would read rounding noise.
+  if (data.y.size() > 0 && data.y.maxCoeff() - data.y.minCoeff() <= 1e-9 * std::max(1.0, data.y.cwiseAbs().maxCoeff()))
+    throw UsageError(fmt::format("{}: the response is constant ({} values, all {:.12g} to rounding): nothing to trace",
+                                 data.source, data.y.size(), data.y(0)));
   const SurrogateModel model = make_surrogate(data, spec.model);
   const auto candidates = parse_candidates(spec.candidates, data.factors);
   if (candidates.empty()) throw std::invalid_argument("no candidates given");

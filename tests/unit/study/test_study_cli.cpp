@@ -149,6 +149,20 @@ TEST_CASE("study CLI: bad input returns 2", "[cli]") {
   CHECK(run_study_cli({"optimize", (d / "missing.json").string(), "--target", "3"}) == 2);
   CHECK(run_study_cli({"anova", kPaper + "table1_measured_aor.csv", "--group", "material"}) == 2);
   CHECK_THAT(cap.err.str(), Catch::Contains("usage:"));
+  // a factor named twice
+  CHECK(run_study_cli({"fit", kPaper + "table7_ccd_particle_particle.csv", "--factors", "A,A", "--response",
+                       "average_deg"}) == 2);
+  CHECK_THAT(cap.err.str(), Catch::Contains("'A' is given twice"));
+  // a constant response: nothing to fit (its lack-of-fit test would read rounding noise)
+  {
+    std::ofstream f(d / "const.csv");
+    f << "A,B,y\n0,0,5\n1,0,5\n0,1,5.000000000000001\n1,1,5\n0.5,0.5,5\n0.5,0.5,5\n";
+  }
+  CHECK(run_study_cli({"fit", (d / "const.csv").string(), "--factors", "A,B", "--response", "y", "--model", "linear"}) == 2);
+  CHECK_THAT(cap.err.str(), Catch::Contains("the response is constant"));
+  // a CSV given where a fit's JSON belongs
+  CHECK(run_study_cli({"optimize", (d / "const.csv").string(), "--target", "3"}) == 2);
+  CHECK_THAT(cap.err.str(), Catch::Contains("const.csv:1:1: error: not valid JSON"));
 }
 
 TEST_CASE("study fit --average: a long table with one row per replicate", "[cli][paper]") {

@@ -141,6 +141,12 @@ TEST_CASE("trace CLI: bad input is reported with its location and exit status 2"
   c = run({(d / "t2.toml").string()});
   CHECK(c.rc == 2);
   CHECK(c.err.find("t2.toml:1:") != std::string::npos);
+  // a constant response (equal to rounding): no residual to trace
+  write(d / "const.csv", "A,B,y\n0.15,0.15,5\n0.45,0.15,5\n0.15,0.45,5.000000000000001\n0.45,0.45,5\n0.3,0.3,5\n0.3,0.3,5\n");
+  c = run({"--data", (d / "const.csv").string(), "--factors", "A,B", "--response", "y", "--candidates", "A3",
+           "--model", "linear", "--json", (d / "o.json").string()});
+  CHECK(c.rc == 2);
+  CHECK(c.err.find("the response is constant") != std::string::npos);
   fs::remove_all(d);
 }
 
