@@ -1,6 +1,6 @@
 #pragma once
 // Shared set-up of the Granum benchmarks: the drum_spheres workload (matches
-// ../shared/bench/liggghts-drum/: d = 3.5 mm, rho = 1370, G = 1.13e7, nu = 0.22, e = 0.4, mu_s = 0.3, mu_r = 0.3 CDT,
+// the LIGGGHTS drum decks of benchmarks/liggghts_side_by_side.sh: d = 3.5 mm, rho = 1370, G = 1.13e7, nu = 0.22, e = 0.4, mu_s = 0.3, mu_r = 0.3 CDT,
 // walls the same, 150 mm drum at 5 rpm about +y, gravity -z, skin 0.7 mm, dt = 5e-6 s), peak-RSS reading and a
 // bitwise state checksum (to check 1- vs 2-thread identity from the benchmark itself).
 #include <cstdint>

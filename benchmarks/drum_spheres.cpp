@@ -1,4 +1,4 @@
-// drum_spheres: the issue-7 throughput benchmark (the LIGGGHTS deck in ../shared/bench/liggghts-drum/).
+// drum_spheres: the sphere-drum throughput benchmark (the workload of the LIGGGHTS decks of liggghts_side_by_side.sh).
 // Monodisperse spheres d = 3.5 mm in the 150 mm drum at 5 rpm (50 mm long for 10 000 spheres, lengthened axially to
 // 300 mm for 60 000), fixed dt = 5e-6 s. Fill: jittered lattice, then settle UNTIMED at dt_settle (default 2e-5 s,
 // as in.drum_prep) with the drum turning; the settled state (x, q, v, omega) is copied into a fresh simulation per

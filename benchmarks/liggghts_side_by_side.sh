@@ -6,7 +6,7 @@
 #
 # Needs the Debian package `liggghts` (apt-get install liggghts; it brings Open MPI) and a Release build of
 # drum_spheres (build/benchmarks/drum_spheres, or $DRUM_SPHERES). The bed is prepared once by LIGGGHTS with the
-# shared decks (../shared/bench/liggghts-drum/: jittered lattice, 0.4 s at rest, 3 s at 5 rpm; NSPIN=... shortens
+# LIGGGHTS drum decks ($LIGGGHTS_DECKS: jittered lattice, 0.4 s at rest, 3 s at 5 rpm; NSPIN=... shortens
 # the spin-up) and kept in $WORK (default build/liggghts-drum-SPHERES); LIGGGHTS then dumps it
 # (benchmarks/liggghts/in.drum_dump) and Granum starts from that dump (drum_spheres --init), so both time the same
 # state. LIGGGHTS' figure is its "Loop time" of in.drum_bench; Granum's the timed steps of drum_spheres after 200
@@ -19,7 +19,12 @@ root="$(cd "$here/.." && pwd)"
 n="${1:-10000}"
 steps="${2:-5000}"
 reps="${3:-3}"
-decks="${LIGGGHTS_DECKS:-$root/../shared/bench/liggghts-drum}"
+decks="${LIGGGHTS_DECKS:-}"
+if [ -z "$decks" ] || [ ! -f "$decks/in.drum_bench" ]; then
+  echo "liggghts_side_by_side.sh: set LIGGGHTS_DECKS to the folder of the LIGGGHTS drum decks (in.drum_prep, in.drum_bench," >&2
+  echo "in.drum_common); they are not part of Granum" >&2
+  exit 2
+fi
 work="${WORK:-$root/build/liggghts-drum-$n}"
 drum="${DRUM_SPHERES:-$root/build/benchmarks/drum_spheres}"
 case "$n" in 10000) len=0.050 ;; 60000) len=0.300 ;; *) echo "SPHERES must be 10000 or 60000 (the decks' two drums)" >&2; exit 2 ;; esac

@@ -76,3 +76,8 @@ set_tests_properties("integration: simulation-backed trace finds a hidden effect
                      # the longest test (103 s Release, 253 s under ASan): start it first, so that the rest of the
                      # suite runs beside it instead of after it (a clean clone has no cost data for ctest to use)
                      COST 1000)
+
+# The repository stands alone: no tracked file points at the development machine's reference folder.
+add_test(NAME "integration: no tracked file points outside the repository"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/standalone.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties("integration: no tracked file points outside the repository" PROPERTIES LABELS "integration")
