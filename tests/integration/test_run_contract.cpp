@@ -91,3 +91,19 @@ TEST_CASE("results.json names what made it, and bad thread counts and log levels
   CHECK(slurp(d / "bad.txt").find("--log-level") != std::string::npos);
   fs::remove_all(d);
 }
+
+TEST_CASE("a run that blows up after its last periodic health check still fails with exit 3", "[contract]") {
+  const fs::path d = temp_dir("health");
+  // seeds poured at 1e4 m/s leave the drum in their first step; 0.01 s = 144 steps, so no periodic check
+  // (every 1000 steps) sees it: only the check at the end of the run does
+  const int rc = run_cli("run \"" + kDemo + "\" --output \"" + (d / "run").string() +
+                             "\" --set simulation.duration=0.01 --set inserters.fill.initial_speed=1e4 --set inserters.fill.count=5"
+                             " --set inserters.fill.rate=1e5 --threads 1",
+                         d / "log.txt");
+  const std::string log = slurp(d / "log.txt");
+  INFO(log);
+  CHECK(rc == 3);
+  CHECK(log.find("simulation failed: step 144") != std::string::npos);  // the check at the end of the run
+  CHECK_FALSE(fs::exists(d / "run" / "results.json"));                 // nothing reported on the wreck
+  fs::remove_all(d);
+}

@@ -1328,6 +1328,9 @@ void Simulation::run() {
       }
     }
   }
+  // The health check once more at the end, before any observer writes its result: the periodic check may lie up to
+  // `checks.every` steps back, and a run that blew up since must not report what it measured on the wreck.
+  m.maybe_check(true);
   for (auto& o : m.s.observers) o->on_finish(view());
   m.phase = 4;
 }
