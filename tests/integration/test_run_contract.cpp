@@ -107,3 +107,25 @@ TEST_CASE("a run that blows up after its last periodic health check still fails 
   CHECK_FALSE(fs::exists(d / "run" / "results.json"));                 // nothing reported on the wreck
   fs::remove_all(d);
 }
+
+TEST_CASE("a scenario that extends, or an STL wall that reads, a folder or a device is refused with exit 2", "[contract]") {
+  const fs::path d = temp_dir("nonregular");
+  for (const std::string target : {"/dev/zero", "."}) {
+    std::ofstream(d / "s.toml") << "extends = \"" << target << "\"\n";
+    const int rc = run_cli("check \"" + (d / "s.toml").string() + "\"", d / "log.txt");
+    const std::string log = slurp(d / "log.txt");
+    INFO(target << ": " << log);
+    CHECK(rc == 2);
+    CHECK(log.find("s.toml:1:") != std::string::npos);
+    CHECK(log.find("not a regular file") != std::string::npos);
+  }
+  std::ofstream(d / "w.toml") << "extends = \"" << std::string(GRANUM_SOURCE_DIR)
+                              << "/examples/wheat_drum/demo.toml\"\n[walls.mesh]\ntype = \"stl\"\nfile = \"/dev/zero\"\n"
+                                 "material = \"steel\"\n";
+  const int rc = run_cli("check \"" + (d / "w.toml").string() + "\"", d / "log.txt");
+  const std::string log = slurp(d / "log.txt");
+  INFO(log);
+  CHECK(rc == 2);
+  CHECK(log.find("not a regular file") != std::string::npos);
+  fs::remove_all(d);
+}

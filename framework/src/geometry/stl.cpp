@@ -249,6 +249,9 @@ TriangleMesh parse_stl(std::string_view bytes, std::string_view source, const St
 
 TriangleMesh read_stl(const std::filesystem::path& path, const StlReadOptions& options,
                       std::vector<std::string>* warnings) {
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    throw StlError(path.string() + ": not a regular file (a folder or a device is no STL file)");  // /dev/zero never ends
   std::ifstream in(path, std::ios::binary);
   if (!in) throw StlError(path.string() + ": cannot open STL file");
   std::ostringstream os;

@@ -62,6 +62,10 @@ bool parse_with_extends(const fs::path& file, toml::table& out, Diagnostics& dia
     diags.error(from, chain.empty() ? "" : "extends", "cannot open scenario file '" + file.string() + "'");
     return false;
   }
+  if (!fs::is_regular_file(file, ec)) {  // a folder or a device (/dev/zero) is no scenario, nor an empty one
+    diags.error(from, chain.empty() ? "" : "extends", "'" + file.string() + "' is not a regular file");
+    return false;
+  }
   toml::table t;
   try {
     t = toml::parse_file(file.string());
