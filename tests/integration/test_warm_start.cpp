@@ -224,5 +224,10 @@ model = "quadratic"
   INFO(slurp(d / "log2.txt"));
   CHECK(rc2 == 0);
   CHECK(fs::last_write_time(bed) == bed_time);
+  // resumed with another setting: refused (exit 2), nothing run
+  const int rc3 = run_cli(cmd + " --resume --set 'interactions.\"wheat-steel\".static_friction=0.6'", d / "log3.txt");
+  INFO(slurp(d / "log3.txt"));
+  CHECK(rc3 == 2);
+  CHECK(slurp(d / "log3.txt").find("another study file, base scenario or --set list") != std::string::npos);
   fs::remove_all(d);
 }

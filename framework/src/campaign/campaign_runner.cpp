@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+#include <fstream>
 #include <stdexcept>
 
 #include "granum/campaign/mpi_context.hpp"
@@ -184,8 +186,42 @@ std::vector<PointResult> read_results(const StudySpec& spec, const fs::path& fol
   return out;
 }
 
+// What the campaign's points are made of: the study file, the base scenario file and every override, in order. A
+// resume with anything else would fit points of two settings together.
+static std::string campaign_fingerprint(const StudySpec& spec) {
+  auto text = [](const fs::path& f) {
+    std::ifstream in(f, std::ios::binary);
+    std::ostringstream o;
+    o << in.rdbuf();
+    return o.str();
+  };
+  std::string all = "study\n" + text(spec.file) + "\nscenario " + spec.scenario.string() + "\n" + text(spec.scenario);
+  for (const auto& s : spec.sets) all += "\nset " + s;
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char c : all) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return fmt::format("{:016x}", h);
+}
+
 CampaignResult run_campaign(const StudySpec& spec, const CampaignOptions& opt) {
   check_folder(spec, opt);
+  {  // a resumed campaign must be the same campaign
+    const fs::path fp = opt.output / "campaign.fingerprint";
+    const std::string mine = campaign_fingerprint(spec);
+    std::error_code ec;
+    if (opt.resume && !opt.force && fs::exists(fp, ec)) {
+      std::ifstream in(fp);
+      std::string theirs;
+      in >> theirs;
+      if (theirs != mine)
+        throw ConfigError(SourceLocation{spec.file.string(), 0, 0}, "",
+                          "the campaign folder '" + opt.output.string() + "' was run with another study file, base "
+                          "scenario or --set list (fingerprint " + theirs + ", now " + mine + "); resuming would fit "
+                          "points of two settings together: use another --output, or --force to start over");
+    }
+  }
   // No rank writes before every rank has checked the folder: a rank checking late would find the primary's files.
   mpi_barrier();
   const fs::path out = opt.output;
@@ -198,6 +234,7 @@ CampaignResult run_campaign(const StudySpec& spec, const CampaignOptions& opt) {
   // reads the other ranks' finished points back from the shared folder after each of its own.
   if (mpi_primary()) {
     fs::create_directories(out / "points");
+    write_file_atomically(out / "campaign.fingerprint", campaign_fingerprint(spec) + "\n");
     write_file_atomically(out / "design.csv", design_csv(spec));
     show_done_from_disk(spec, requests, out, res.points);
     write_file_atomically(out / "results.csv", results_csv(spec, res.points));
