@@ -14,6 +14,7 @@
 
 #include "cli_common.hpp"
 #include "granum/core/atomic_file.hpp"
+#include "granum/core/fnv1a.hpp"
 #include "granum/engine/build_isa.hpp"
 #include "granum/engine/checkpoint.hpp"
 #include "granum/engine/simulation.hpp"
@@ -106,28 +107,26 @@ void print_cost(const Scenario& sc, const Simulation& sim, bool warm) {
 }
 
 // RUN/bed.gck: a checkpoint of the poured bed, for warm starts (granum/engine/bed.hpp).
-void save_bed(const fs::path& out_dir, const std::string& scenario, const std::vector<Override>& overrides,
-              const Scenario& sc, const Simulation& sim, spdlog::logger& log) {
+// What every checkpoint of this run (and its bed) says about where it came from.
+CheckpointHeader run_header(const fs::path& out_dir, const std::string& scenario, const std::vector<Override>& overrides,
+                            const Scenario& sc) {
   CheckpointHeader h;
   h.granum_version = GRANUM_VERSION_STRING;
   h.run_dir = fs::absolute(out_dir).lexically_normal().string();
   h.scenario = fs::absolute(scenario).lexically_normal().string();
   for (const auto& o : overrides) h.overrides.push_back(o.key + "=" + o.value);
   h.resolved_scenario = sc.resolved_toml();
+  return h;
+}
+
+void save_bed(const fs::path& out_dir, const std::string& scenario, const std::vector<Override>& overrides,
+              const Scenario& sc, const Simulation& sim, spdlog::logger& log) {
+  CheckpointHeader h = run_header(out_dir, scenario, overrides, sc);
   h.step = sim.step_count();
   h.time = sim.time();
   write_checkpoint(out_dir / "bed.gck", h, sim);
   log.info("bed for warm starts: {} (t = {:.4f} s, {} bodies)", (out_dir / "bed.gck").string(), sim.time(),
            sim.state().bodies.size());
-}
-
-std::uint64_t fnv1a(const std::string& s) {
-  std::uint64_t h = 14695981039346656037ull;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
 }
 
 }  // namespace
@@ -303,11 +302,7 @@ int cmd_run(Args& a, bool check_only, spdlog::logger& log) {
     writer->dir = out_dir / sc.checkpoint.string("directory");
     writer->keep = static_cast<int>(sc.checkpoint.integer("keep"));
     writer->log = &log;
-    writer->header.granum_version = GRANUM_VERSION_STRING;
-    writer->header.run_dir = fs::absolute(out_dir).lexically_normal().string();
-    writer->header.scenario = fs::absolute(scenario).lexically_normal().string();
-    for (const auto& o : overrides) writer->header.overrides.push_back(o.key + "=" + o.value);
-    writer->header.resolved_scenario = sc.resolved_toml();
+    writer->header = run_header(out_dir, scenario, overrides, sc);
     fs::create_directories(writer->dir);
     if (!restart.empty()) {  // the checkpoints already there count against `keep`
       for (const auto& e : fs::directory_iterator(writer->dir))
@@ -380,7 +375,7 @@ int cmd_run(Args& a, bool check_only, spdlog::logger& log) {
                        {"command_line", command_line},
                        {"threads", sim.threads()},
                        {"seed", sc.simulation.integer("seed")},
-                       {"resolved_scenario_fnv1a", fmt::format("{:016x}", fnv1a(sc.resolved_toml()))},
+                       {"resolved_scenario_fnv1a", fmt::format("{:016x}", fnv1a64(sc.resolved_toml()))},
                        {"engine_build", engine_isa()}};
   if (!restart.empty()) res["restarted_from"] = restart;
   if (bed) {

@@ -11,6 +11,7 @@
 #include "granum/campaign/mpi_context.hpp"
 #include "granum/campaign/run_farm.hpp"
 #include "granum/core/atomic_file.hpp"
+#include "granum/core/fnv1a.hpp"
 #include "granum/diagnostics.hpp"
 #include "granum/io/csv_table.hpp"
 
@@ -197,12 +198,7 @@ static std::string campaign_fingerprint(const StudySpec& spec) {
   };
   std::string all = "study\n" + text(spec.file) + "\nscenario " + spec.scenario.string() + "\n" + text(spec.scenario);
   for (const auto& s : spec.sets) all += "\nset " + s;
-  std::uint64_t h = 14695981039346656037ull;
-  for (unsigned char c : all) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return fmt::format("{:016x}", h);
+  return fmt::format("{:016x}", fnv1a64(all));
 }
 
 CampaignResult run_campaign(const StudySpec& spec, const CampaignOptions& opt) {

@@ -329,9 +329,7 @@ void Simulation::start_from_bed(const Bed& bed, Real settle_time, Real perturb_s
   Impl& m = *p_;
   if (m.phase != 0 || m.st.bodies.size() != 0)
     throw CheckpointError("a bed can only start a simulation that holds no bodies yet");
-  if (bed.shape_classes != m.s.shapes.size())
-    throw CheckpointError(fmt::format("the bed has {} shape classes, the scenario {}: the shape catalogue differs",
-                                      bed.shape_classes, m.s.shapes.size()));
+  if (const std::string why = bed_shape_mismatch(bed, m.s.shapes); !why.empty()) throw CheckpointError(why);
   for (std::size_t k = 0; k < bed.bodies(); ++k) {
     add_body(bed.shape[k], bed.x[k], bed.q[k], bed.v[k]);
     auto& bb = m.st.bodies;
@@ -347,14 +345,6 @@ void Simulation::start_from_bed(const Bed& bed, Real settle_time, Real perturb_s
       if (d.norm() > 0) bb.v[k] += perturb_speed * d.normalized();
     }
   }
-  const auto& sp = m.st.spheres;
-  if (sp.radius.size() != bed.sphere_radius.size())
-    throw CheckpointError(fmt::format("the bed has {} spheres, the scenario's shapes give {}: the shape catalogue "
-                                      "differs", bed.sphere_radius.size(), sp.radius.size()));
-  for (std::size_t i = 0; i < sp.radius.size(); ++i)
-    if (sp.radius[i] != bed.sphere_radius[i])
-      throw CheckpointError(fmt::format("sphere {} has radius {:.6g} m in the bed and {:.6g} m in the scenario: the "
-                                        "shape catalogue differs", i, bed.sphere_radius[i], sp.radius[i]));
   m.update_spheres();
   m.step = bed.step;
   m.time = bed.time;
