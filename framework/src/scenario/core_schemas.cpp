@@ -1,5 +1,7 @@
 #include "scenario/core_schemas.hpp"
 
+#include "granum/scenario/validate.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -145,18 +147,6 @@ TimeStepSpec parse_time_step(const toml::node* node, const SourceLocation& table
   diags.error(where, "simulation.dt", "expected float (seconds) or string \"rayleigh:F\"");
   return dt;
 }
-
-namespace {
-const char* toml_type_name(const toml::node& n) {
-  switch (n.type()) {
-    case toml::node_type::table: return "table";
-    case toml::node_type::array: return "array";
-    case toml::node_type::boolean: return "boolean";
-    case toml::node_type::date: case toml::node_type::time: case toml::node_type::date_time: return "date/time";
-    default: return "value";
-  }
-}
-}  // namespace
 
 DurationSpec parse_duration(const toml::node* node, const SourceLocation& table_where, Diagnostics& diags,
                             const OverrideMap* ov) {

@@ -11,21 +11,6 @@ namespace {
 
 std::string path_join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
 
-const char* toml_type_name(const toml::node& n) {
-  switch (n.type()) {
-    case toml::node_type::table: return "table";
-    case toml::node_type::array: return "array";
-    case toml::node_type::string: return "string";
-    case toml::node_type::integer: return "integer";
-    case toml::node_type::floating_point: return "float";
-    case toml::node_type::boolean: return "boolean";
-    case toml::node_type::date: return "date";
-    case toml::node_type::time: return "time";
-    case toml::node_type::date_time: return "date-time";
-    default: return "nothing";
-  }
-}
-
 // Reads a number exactly: floats as floats, integers widened to floats (the only implicit conversion allowed).
 std::optional<Real> as_real(const toml::node& n) {
   if (auto f = n.value_exact<double>()) return *f;
@@ -150,6 +135,21 @@ ParamValue read_value(const toml::node& n, const ParamSpec& s, const std::string
 }
 
 }  // namespace
+
+const char* toml_type_name(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::table: return "table";
+    case toml::node_type::array: return "array";
+    case toml::node_type::string: return "string";
+    case toml::node_type::integer: return "integer";
+    case toml::node_type::floating_point: return "float";
+    case toml::node_type::boolean: return "boolean";
+    case toml::node_type::date: return "date";
+    case toml::node_type::time: return "time";
+    case toml::node_type::date_time: return "date-time";
+    default: return "nothing";
+  }
+}
 
 SourceLocation location_of(const toml::node& node, const std::string& key_path, const OverrideMap* ov) {
   if (ov) {

@@ -13,6 +13,9 @@ namespace granum {
 // Key paths given on the command line (--set), reported as "cli:--set" instead of a file position.
 using OverrideMap = std::map<std::string, std::string>;  // key path -> the original "key=value" text
 
+// The TOML type of a node in words ("table", "integer", "date-time", ...), for "expected X, got Y" messages.
+const char* toml_type_name(const toml::node& n);
+
 SourceLocation location_of(const toml::node& node, const std::string& key_path, const OverrideMap* overrides);
 SourceLocation location_of_key(const toml::key& key, const std::string& key_path, const OverrideMap* overrides);
 
