@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # A campaign killed with SIGKILL mid-way resumes with --resume, never repeats a finished point, and ends with the
-# same response table as an uninterrupted campaign (runs are deterministic for a scenario and a seed).
+# same response table as an uninterrupted campaign (runs are deterministic for a scenario and a seed); the run that
+# is going when a campaign is killed dies with it.
 set -euo pipefail
 granum="$1"; study="$2"
 work=$(mktemp -d)
@@ -33,4 +34,25 @@ cut -d, -f1-6 "$work/killed/results.csv" > "$work/b.csv"
 diff "$work/a.csv" "$work/b.csv"
 grep -q "done" "$work/killed/results.csv"
 test -f "$work/killed/fit_ke.json"
-echo "campaign resume after kill -9: $done_before points kept, table identical to the uninterrupted campaign"
+# A campaign killed while one of its runs (made long and quiet here: no gravity) is going leaves no run behind: it would race the resumed
+# campaign's run in the same folder.
+"$granum" study run "$study" --output "$work/orphan" --set simulation.duration=1000 --set "simulation.gravity=[0.0,0.0,0.0]" > "$work/orphan.txt" 2>&1 &
+pid=$!
+for _ in $(seq 1 300); do
+  pgrep -f "$work/orphan/points" > /dev/null && break
+  sleep 0.02
+done
+pgrep -f "$work/orphan/points" > /dev/null || { echo "the long run did not start"; cat "$work/orphan.txt"; exit 1; }
+kill -9 "$pid"
+wait "$pid" 2>/dev/null || true
+left=1
+for _ in $(seq 1 250); do
+  pgrep -f "$work/orphan/points" > /dev/null || { left=0; break; }
+  sleep 0.02
+done
+if [ "$left" != 0 ]; then
+  echo "the killed campaign's run is still going: $(pgrep -af "$work/orphan/points")"
+  pkill -9 -f "$work/orphan/points" || true
+  exit 1
+fi
+echo "campaign resume after kill -9: $done_before points kept, table identical to the uninterrupted campaign; no run left going"

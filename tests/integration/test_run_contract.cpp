@@ -129,3 +129,60 @@ TEST_CASE("a scenario that extends, or an STL wall that reads, a folder or a dev
   CHECK(log.find("not a regular file") != std::string::npos);
   fs::remove_all(d);
 }
+
+TEST_CASE("bodies that cannot fit in memory or in the drum are refused at their count with exit 2 and no run folder",
+          "[contract]") {
+  const fs::path d = temp_dir("fit");
+  const std::string run = "run \"" + kDemo + "\" --threads 1 --output \"" + (d / "run").string() + "\" ";
+  // 1e9 seven-sphere seeds: refused from the memory estimate, before anything is allocated (was std::bad_alloc)
+  int rc = run_cli(run + "--set inserters.fill.count=1000000000", d / "log1.txt");
+  std::string log = slurp(d / "log1.txt");
+  INFO(log);
+  CHECK(rc == 2);
+  CHECK(log.find("cli:--set inserters.fill.count=1000000000: error: inserters.fill.count:") != std::string::npos);
+  CHECK(log.find("GB of memory") != std::string::npos);
+  CHECK_FALSE(fs::exists(d / "run"));
+  // 2000 seeds are about three times what the 60 x 16 mm drum holds even at random close packing
+  rc = run_cli(run + "--set inserters.fill.count=2000", d / "log2.txt");
+  log = slurp(d / "log2.txt");
+  INFO(log);
+  CHECK(rc == 2);
+  CHECK(log.find("more than the drum holds") != std::string::npos);
+  CHECK_FALSE(fs::exists(d / "run"));  // found while inserting: the folder this run made is gone again
+  // a drum narrower than a seed is long
+  rc = run_cli(run + "--set walls.drum.inner_diameter=0.005", d / "log3.txt");
+  log = slurp(d / "log3.txt");
+  INFO(log);
+  CHECK(rc == 2);
+  CHECK(log.find("cannot fit the drum") != std::string::npos);
+  CHECK_FALSE(fs::exists(d / "run"));
+  fs::remove_all(d);
+}
+
+TEST_CASE("a time step over the stability limit is refused with exit 2 before a run folder exists, and a runtime "
+          "failure is reported once",
+          "[contract]") {
+  const fs::path d = temp_dir("late");
+  int rc = run_cli("run \"" + kDemo + "\" --threads 1 --output \"" + (d / "run").string() + "\" --set simulation.dt=1e-3",
+                   d / "log1.txt");
+  std::string log = slurp(d / "log1.txt");
+  INFO(log);
+  CHECK(rc == 2);
+  CHECK_FALSE(fs::exists(d / "run"));
+  // the instability of the health-check test: its message once on the terminal (and once in granum.log)
+  rc = run_cli("run \"" + kDemo + "\" --output \"" + (d / "run2").string() +
+                   "\" --set simulation.duration=0.01 --set inserters.fill.initial_speed=1e4 --set inserters.fill.count=5"
+                   " --set inserters.fill.rate=1e5 --threads 1",
+               d / "log2.txt");
+  log = slurp(d / "log2.txt");
+  INFO(log);
+  CHECK(rc == 3);
+  auto count = [](const std::string& text, const std::string& what) {
+    std::size_t n = 0;
+    for (auto p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
+    return n;
+  };
+  CHECK(count(log, "simulation failed") == 1);
+  CHECK(count(slurp(d / "run2" / "granum.log"), "simulation failed") == 1);
+  fs::remove_all(d);
+}

@@ -18,6 +18,7 @@
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -27,6 +28,8 @@
 #include "granum/campaign/mpi_context.hpp"
 #include "granum/core/atomic_file.hpp"
 #include "granum/diagnostics.hpp"
+#include "granum/run/farm_child.hpp"
+#include "granum/run/results_file.hpp"
 
 extern char** environ;
 
@@ -122,7 +125,9 @@ class ChildEnvironment {
  public:
   ChildEnvironment() {
     for (char** e = environ; e != nullptr && *e != nullptr; ++e)
-      if (!launcher_variable(*e)) vars_.emplace_back(*e);
+      if (!launcher_variable(*e) && !std::string_view(*e).starts_with(run::kFarmParentVariable)) vars_.emplace_back(*e);
+    // the runs die with this process (granum/run/farm_child.hpp): a killed campaign leaves none going
+    vars_.push_back(std::string(run::kFarmParentVariable) + "=" + std::to_string(::getpid()));
     for (auto& v : vars_) ptrs_.push_back(v.data());
     ptrs_.push_back(nullptr);
   }
@@ -310,26 +315,15 @@ void gather_records(const std::vector<RunRequest>& requests, const fs::path& out
 }  // namespace
 
 bool read_run_outcome(const fs::path& dir, RunOutcome& out) {
-  const fs::path f = dir / "results.json";
-  std::error_code ec;
-  if (!fs::exists(f, ec)) return false;
-  try {
-    std::ifstream in(f);
-    const nlohmann::json j = nlohmann::json::parse(in);
-    RunOutcome o;
-    for (const auto& item : j.at("results").items())
-      if (item.value().is_number()) o.results[item.key()] = item.value().get<double>();
-    o.wall_time_s = j.value("wall_time_s", 0.0);
-    o.status = "done";
-    if (j.contains("failures") && !j["failures"].empty()) {
-      o.status = "failed";
-      o.error = j["failures"][0].get<std::string>();
-    }
-    out = std::move(o);
-    return true;
-  } catch (const std::exception&) {
-    return false;  // unreadable = not done (results.json is renamed into place whole, so this is not a half write)
-  }
+  const std::optional<run::RunRecord> rec = run::read_results_file(dir);
+  if (!rec) return false;
+  RunOutcome o;
+  o.results = rec->results;
+  o.wall_time_s = rec->wall_time_s;
+  o.status = rec->failures.empty() ? "done" : "failed";
+  if (!rec->failures.empty()) o.error = rec->failures.front();
+  out = std::move(o);
+  return true;
 }
 
 std::vector<RunOutcome> read_farm_outcomes(const std::vector<RunRequest>& requests, const fs::path& output) {

@@ -24,6 +24,7 @@ class RainInserter final : public Inserter {
     if (p.has("shape")) shape_ = p.string("shape");
     if (p.has("wall")) wall_ = p.string("wall");
     count_ = static_cast<std::size_t>(p.integer("count"));
+    count_where_ = p.where("count");
     rate_ = p.real("rate");
     start_ = p.real("start_time");
     if (p.has("region_min") != p.has("region_max")) p.fail("region_min", "region_min and region_max go together");
@@ -46,12 +47,13 @@ class RainInserter final : public Inserter {
     if (!ready_) {
       ready_ = true;
       cls_ = ins::generator_classes(t, shape_, who);
-      seq_ = ins::class_sequence(cls_, count_, seed_);
       drum_ = ins::find_drum(v, wall_);
       if (!has_box_) {
         if (!drum_) throw ConfigError(where_, who, "no drum wall to pour into: give region_min and region_max");
         box_ = ins::cylinder_box(drum_->frame());
       }
+      if (drum_) ins::check_fits_drum(cls_, count_, v, drum_->frame(), count_where_, who + ".count");
+      seq_ = ins::class_sequence(cls_, count_, seed_);
       if (log_)
         log_->info("{}: pouring {} bodies of '{}' at {:g} /s from t = {:g} s (about {:.2f} s)", who, count_,
                    cls_.generator, rate_, start_, static_cast<Real>(count_) / rate_);
@@ -108,6 +110,7 @@ class RainInserter final : public Inserter {
   SourceLocation where_;
   std::string shape_, wall_;
   std::size_t count_ = 0, placed_ = 0;
+  SourceLocation count_where_;
   Real rate_ = 0, start_ = 0, height_fraction_ = 0, speed_ = 0;
   ins::Box box_;
   bool has_box_ = false, ready_ = false, reported_ = false;

@@ -104,6 +104,32 @@ inline std::vector<Index> class_sequence(const Classes& c, std::size_t n, std::u
   return out;
 }
 
+// Refuses, before anything is allocated for them, `n` bodies that cannot go into the drum: a class whose bounding
+// sphere is wider than the drum, or a total solid volume above what the drum holds at random close packing (0.64).
+// Either would otherwise run on with a pour that never ends (or an allocation of gigabytes for the insertion order).
+inline void check_fits_drum(const Classes& c, std::size_t n, const SimView& v, const Wall::Frame& drum,
+                            const SourceLocation& where, const std::string& key) {
+  constexpr Real kRandomClosePacking = 0.64;
+  for (Index id : c.ids) {
+    const auto& e = (*v.shapes)[static_cast<std::size_t>(id)];
+    Real reach = 0;
+    for (std::size_t k = 0; k < e.shape.radii.size(); ++k)
+      reach = std::max(reach, e.shape.offsets[k].norm() + e.shape.radii[k]);
+    if (2 * reach > std::min(2 * drum.radius, drum.length))
+      throw ConfigError(where, key,
+                        fmt::format("a body of class '{}' is {:.4g} mm across and cannot fit the drum ({:.4g} mm "
+                                    "diameter, {:.4g} mm long)",
+                                    e.label, 2e3 * reach, 2e3 * drum.radius, 1e3 * drum.length));
+  }
+  const Real drum_volume = kPi * drum.radius * drum.radius * drum.length;
+  const Real solid = static_cast<Real>(n) * c.mean_volume;
+  if (solid > kRandomClosePacking * drum_volume)
+    throw ConfigError(where, key,
+                      fmt::format("{} bodies are {:.4g} L of solid, more than the drum holds ({:.4g} L of drum, at "
+                                  "most {:.4g} L of grains at random close packing)",
+                                  n, 1e3 * solid, 1e3 * drum_volume, 1e3 * kRandomClosePacking * drum_volume));
+}
+
 // Unit vector along gravity (down), or -z when gravity is zero.
 inline Vec3 down(const SimView& v) { return v.gravity.norm() > 0 ? Vec3(v.gravity.normalized()) : Vec3(-Vec3::UnitZ()); }
 

@@ -58,6 +58,7 @@ class RandomInserter final : public Inserter {
     std::size_t n = count_;
     if (target_mass_ > 0) n = static_cast<std::size_t>(std::llround(target_mass_ / cls.mean_mass));
     if (fill_ > 0) n = static_cast<std::size_t>(std::llround(fill_ * region_volume * phi_ / cls.mean_volume));
+    if (drum) ins::check_fits_drum(cls, n, v, drum->frame(), count_where_, who + "." + count_key_);
     const auto seq = ins::class_sequence(cls, n, seed_);
     const Vec3 v0 = speed_ * ins::down(v);
     const std::size_t max_total = attempts_ * std::max<std::size_t>(n, 1);
