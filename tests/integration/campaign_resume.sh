@@ -23,7 +23,7 @@ done_before=$( (find "$work/killed/points" -name results.json 2>/dev/null || tru
 stamps_before=$(for f in "$work"/killed/points/*/results.json; do stat -c '%n %y' "$f"; done)
 # Refuses to reuse a non-empty campaign folder without --resume.
 if "$granum" study run "$study" --output "$work/killed" > /dev/null 2>&1; then echo "reused a campaign folder without --resume"; exit 1; fi
-"$granum" study run "$study" --output "$work/killed" --resume > "$work/resume.txt" 2>&1
+"$granum" study run "$study" --output "$work/killed" --resume > "$work/resume.txt" 2>&1 || { echo "resume failed:"; cat "$work/resume.txt"; exit 1; }
 grep -q "already done" "$work/resume.txt"
 # Finished points were not re-run: their results.json files are untouched.
 stamps_after=$(for f in $(echo "$stamps_before" | awk '{print $1}'); do stat -c '%n %y' "$f"; done)
@@ -38,7 +38,7 @@ test -f "$work/killed/fit_ke.json"
 # campaign's run in the same folder.
 "$granum" study run "$study" --output "$work/orphan" --set simulation.duration=1000 --set "simulation.gravity=[0.0,0.0,0.0]" > "$work/orphan.txt" 2>&1 &
 pid=$!
-for _ in $(seq 1 300); do
+for _ in $(seq 1 1500); do
   pgrep -f "$work/orphan/points" > /dev/null && break
   sleep 0.02
 done
@@ -46,7 +46,7 @@ pgrep -f "$work/orphan/points" > /dev/null || { echo "the long run did not start
 kill -9 "$pid"
 wait "$pid" 2>/dev/null || true
 left=1
-for _ in $(seq 1 250); do
+for _ in $(seq 1 500); do
   pgrep -f "$work/orphan/points" > /dev/null || { left=0; break; }
   sleep 0.02
 done

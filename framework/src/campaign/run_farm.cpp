@@ -284,6 +284,10 @@ void run_share(const std::vector<RunRequest>& requests, const std::vector<std::s
     while (next < share.size() && static_cast<int>(active.size()) < jobs) {
       const std::size_t i = share[next++];
       const RunRequest& r = requests[i];
+      // The points folder is the farm's own: what a killed earlier attempt left there (a folder made but not yet a
+      // run folder, half a run) goes before the run starts again, so `granum run --force` never refuses it.
+      std::error_code ec;
+      fs::remove_all(run_dir(opt.output, r), ec);
       active.push_back({spawn_run(run_arguments(r, opt, threads), env.envp(), log_file(opt.output, r)), i, Clock::now()});
       if (opt.on_started) opt.on_started(i);
     }
