@@ -186,3 +186,15 @@ TEST_CASE("a time step over the stability limit is refused with exit 2 before a 
   CHECK(count(slurp(d / "run2" / "granum.log"), "simulation failed") == 1);
   fs::remove_all(d);
 }
+
+TEST_CASE("log level debug says where each plugin came from, and info does not", "[contract]") {
+  const fs::path d = temp_dir("debug");
+  REQUIRE(run_cli("--log-level debug check \"" + kDemo + "\"", d / "debug.txt") == 0);
+  REQUIRE(run_cli("check \"" + kDemo + "\"", d / "info.txt") == 0);
+  const std::string debug = slurp(d / "debug.txt"), info = slurp(d / "info.txt");
+  INFO(debug);
+  CHECK(debug.find("walls.drum: drum from ") != std::string::npos);
+  CHECK(debug.find("observers.aor: aor from ") != std::string::npos);
+  CHECK(info.find(" from ") == std::string::npos);
+  fs::remove_all(d);
+}

@@ -1321,6 +1321,11 @@ void Simulation::run() {
         pr.steps_per_s = el > 0 ? static_cast<double>(m.step - start_step) / el : 0;
         pr.eta_s = pr.steps_per_s > 0 ? static_cast<double>(n_steps - k - 1) / pr.steps_per_s : 0;
         pr.n_contacts = m.n_pp + m.n_pw;
+        if (m.s.log && m.s.log->should_log(spdlog::level::debug))
+          m.s.log->debug("neighbour search: {} rebuilds so far ({:.0f} steps each on average), skin {:.3g} m, cell "
+                         "{:.3g} m; {} sphere-sphere and {} sphere-wall contacts",
+                         m.n_rebuilds, static_cast<double>(m.step) / static_cast<double>(std::max(1LL, m.n_rebuilds)),
+                         m.skin, m.cell, m.n_pp, m.n_pw);
         if (m.s.progress) m.s.progress(pr);
         else if (m.s.log)
           m.s.log->info("t = {:.4f} / {:.4f} s, step {}, {:.0f} steps/s, {} contacts, ETA {:.0f} s", pr.time,

@@ -78,6 +78,19 @@ Scenario load_carried_scenario(const CheckpointFile& ck, Runtime& rt, spdlog::lo
   return load_scenario(file, {}, rt);
 }
 
+// --log-level debug: which library each object of the scenario came from (a stale plugin build, an ISA copy).
+void log_plugin_origins(const Scenario& sc, spdlog::logger& log) {
+  if (!log.should_log(spdlog::level::debug)) return;
+  auto one = [&log](const Instance& in) {
+    const bool named = !in.name.empty() && in.name != in.section;  // [contact] and [integrator] have no name
+    if (in.entry) log.debug("{}{}{}: {} from {}", in.section, named ? "." : "", named ? in.name : "", in.type, in.entry->origin);
+  };
+  for (const auto& in : sc.contact) one(in);
+  one(sc.integrator);
+  for (const auto* list : {&sc.shapes, &sc.walls, &sc.inserters, &sc.observers})
+    for (const auto& in : *list) one(in);
+}
+
 Prepared prepare(const RunOptions& opt, Runtime& rt, spdlog::logger& log) {
   Prepared p;
   p.scenario = opt.scenario;
@@ -111,6 +124,7 @@ Prepared prepare(const RunOptions& opt, Runtime& rt, spdlog::logger& log) {
                                     (fs::path(p.checkpoint->header.run_dir) / "scenario.resolved.toml").string()));
   p.bed = load_scenario_bed(p.sc);  // before anything is written: a bad bed is bad input
   p.built = build_scenario(p.sc, rt, &log);
+  log_plugin_origins(p.sc, log);
   if (p.bed)
     if (const std::string why = bed_shape_mismatch(*p.bed, p.built.shapes); !why.empty())
       p.sc.start.fail("bed", p.bed->file.string() + ": " + why);

@@ -1,9 +1,16 @@
 // Confounding of a candidate with the declared terms. A linear candidate whose column is nearly a combination
 // of declared columns (VIF >= 10) or nearly one declared term (|cos| above the not-separable threshold) has its
 // strength estimated only from the small part the declared terms cannot mimic: any misfit of those terms leaks
-// into it, so the trace refuses the attribution and names the one run that would separate them best.
+// into it, so the trace refuses the attribution and names the one run that would separate them best. The same
+// holds the other way: an effect of a confounded column (a covariate that tracks a factor) is absorbed by the
+// declared coefficients and leaves no lack of fit, so confounding is reported for every linear candidate and every
+// declared covariate before the lack-of-fit gate, not only when a residual is left.
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -100,11 +107,38 @@ Confounding separating_run(const CandidateResult& r, const SurrogateModel& m, co
                            : r.candidate.kind == CandidateKind::Covariate
                                ? fmt::format(" with {} = {:g}", r.candidate.column, c.column_value)
                                : "";
-  c.advice = fmt::format("{} is confounded with the declared {} (VIF {:.3g}, |cos| {:.3g}): one run at {}{} cuts the "
-                         "variance of its strength by {:.0f} %; until then the residual is not attributed to it",
+  c.advice = fmt::format("{} is confounded with the declared {} (VIF {:.3g}, |cos| {:.3g}): an effect of it is "
+                         "absorbed by the declared coefficients; one run at {}{} cuts the variance of its strength by "
+                         "{:.0f} %; until then the residual is not attributed to it",
                          c.candidate, c.declared_term.empty() ? "terms" : "term " + c.declared_term, c.vif, c.cos,
                          point_text(d.factors, c.condition), what, 100.0 * best);
   return c;
+}
+
+std::vector<Confounding> confounded_columns(const SurrogateModel& m, const TraceData& d,
+                                            const std::vector<Candidate>& candidates, const TraceOptions& o) {
+  // The columns to check: the linear candidates, then each declared covariate that is not one of them (as the
+  // candidate covariate:NAME it would be).
+  std::vector<std::pair<Candidate, std::string>> columns;
+  for (const auto& c : candidates)
+    if (c.is_linear()) columns.emplace_back(c, "candidate");
+  for (const auto& [name, values] : d.covariates) {
+    const bool is_candidate = std::any_of(candidates.begin(), candidates.end(), [&](const Candidate& c) {
+      return c.kind == CandidateKind::Covariate && c.column == name;
+    });
+    if (!is_candidate) columns.emplace_back(parse_candidate("covariate:" + name, d.factors), "declared covariate");
+  }
+  std::vector<Confounding> out;
+  for (const auto& [candidate, source] : columns) {
+    CandidateResult r;
+    r.candidate = candidate;
+    collinearity(r, m, d);
+    if (!is_confounded(r, o)) continue;
+    Confounding c = separating_run(r, m, d);
+    c.source = source;
+    out.push_back(c);
+  }
+  return out;
 }
 
 }  // namespace granum::trace::detail

@@ -1,9 +1,13 @@
 // Unexplained discrepancy: when the residual stays significant and no candidate explains it, the trace says so
 // with a size and a place instead of forcing a named effect. Size: the RMS of the condition-mean residuals beyond
 // what pure error alone would give; place: the conditions with the largest standardised residuals,
-// z_c = r_c / (s_PE sqrt(1/n_c - h_c)), h_c the leverage of the condition's prediction.
+// z_c = r_c / (s_PE sqrt(1/n_c - h_c)), h_c the leverage of the condition's prediction. When some of those
+// conditions are outlying as a whole (condition_outliers.cpp), the advice is to re-run them first, not to add runs
+// near them: the lack of fit without them says whether anything beyond those runs is left.
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -12,7 +16,8 @@
 namespace granum::trace::detail {
 
 Unexplained unexplained_discrepancy(const TraceData& d, const ModelForm& f, const VariantFit& fit,
-                                    const std::vector<ConditionRow>& rows, bool after, int keep) {
+                                    const std::vector<ConditionRow>& rows, bool after, int keep,
+                                    const std::vector<OutlyingCondition>& outlying, double alpha) {
   Unexplained u;
   u.present = true;
   const LinearFit pe = fit_linear(group_indicators(d.condition, d.groups()), d.y);
@@ -44,9 +49,34 @@ Unexplained unexplained_discrepancy(const TraceData& d, const ModelForm& f, cons
       p += fmt::format("{}{} = {:g}", i ? ", " : "", d.factors[i], l.x(static_cast<long>(i)));
     where += fmt::format("{}({}: residual {:.3g}, z = {:.3g})", where.empty() ? "" : "; ", p, l.residual, l.z);
   }
-  u.advice = fmt::format("unexplained discrepancy of RMS {:.3g} ({:.3g} x pure-error sd) beyond replicate noise, "
-                         "largest at {}; none of the candidates explains it: add runs near these conditions or "
-                         "consider effects outside the candidate list", u.size_rms, u.size_relative, where);
+  const std::string size = fmt::format("unexplained discrepancy of RMS {:.3g} ({:.3g} x pure-error sd) beyond "
+                                       "replicate noise, largest at {}", u.size_rms, u.size_relative, where);
+  if (outlying.empty()) {
+    u.advice = size + "; none of the candidates explains it: add runs near these conditions or consider effects "
+                      "outside the candidate list";
+    return u;
+  }
+  std::vector<int> bad;
+  std::string runs;
+  for (const auto& c : outlying) {
+    bad.push_back(c.condition);
+    std::string p;
+    for (std::size_t i = 0; i < d.factors.size(); ++i)
+      p += fmt::format("{}{} = {:g}", i ? ", " : "", d.factors[i], d.conditions(c.condition, static_cast<long>(i)));
+    runs += fmt::format("{}({}: t = {:.3g})", runs.empty() ? "" : "; ", p, c.t);
+  }
+  const LackOfFit rest = lack_of_fit_without(f, fit, d, bad);
+  u.p_without_outlying = rest.testable ? rest.p_value : std::numeric_limits<double>::quiet_NaN();
+  const bool more = rest.testable && rest.p_value < alpha;
+  u.advice = size + fmt::format("; it is carried by {} outlying as a whole ({}): re-run {} and trace again (adding "
+                                "runs near {} would not mend a bad run); without {} the lack of fit is {}",
+                                outlying.size() == 1 ? "a condition" : "conditions", runs,
+                                outlying.size() == 1 ? "that run" : "those runs", outlying.size() == 1 ? "it" : "them",
+                                outlying.size() == 1 ? "it" : "them",
+                                !rest.testable ? "not testable"
+                                : more ? fmt::format("still significant (p = {:.3g}): more than those runs is missing; "
+                                                     "consider effects outside the candidate list", rest.p_value)
+                                       : fmt::format("within noise (p = {:.3g})", rest.p_value));
   return u;
 }
 

@@ -132,6 +132,7 @@ Heteroscedasticity check_heteroscedasticity(const TraceData& d, const SurrogateM
   w /= w.mean();
   h.weighted_lack_of_fit = weighted_lack_of_fit(d, declared.x, d.y, w);
   h.weighted = h.weighted_lack_of_fit.testable;
+  if (h.weighted) h.weights = w;  // the outlying-condition test weighs the condition means by them too
   if (h.weighted)
     h.message += fmt::format("; weighted lack of fit F = {:.3g} on ({:g}, {:g}) df, p = {:.3g}",
                              h.weighted_lack_of_fit.f, h.weighted_lack_of_fit.df_lack_of_fit,

@@ -106,7 +106,8 @@ json trace_to_json(const TraceResult& r) {
                  {"family", r.screened}, {"refitted", r.refitted}};
   json conf = json::array();
   for (const auto& c : r.confounded)
-    conf.push_back({{"candidate", c.candidate}, {"declared_term", c.declared_term}, {"vif", num(c.vif)},
+    conf.push_back({{"candidate", c.candidate}, {"source", c.source}, {"declared_term", c.declared_term},
+                    {"vif", num(c.vif)},
                     {"cos", num(c.cos)},
                     {"separating_condition", c.has_condition ? point(r.factors, c.condition) : json(nullptr)},
                     {"separating_column_value", num(c.column_value)},
@@ -136,11 +137,26 @@ json trace_to_json(const TraceResult& r) {
                     {"residual", num(o.residual)}, {"t", num(o.t)}, {"threshold", num(o.threshold)},
                     {"p_bonferroni", num(o.p_bonferroni)}, {"advice", o.advice}});
   j["outliers"] = outl;
+  json outc = json::array();
+  for (const auto& c : r.outlying_conditions)
+    outc.push_back({{"condition", point(r.factors, r.per_condition[static_cast<std::size_t>(c.condition)].x)},
+                    {"n", c.n}, {"residual", num(c.residual)}, {"sd", num(c.sd)}, {"t", num(c.t)}, {"df", c.df},
+                    {"threshold", num(c.threshold)}, {"p_bonferroni", num(c.p_bonferroni)}, {"tested", c.tested},
+                    {"advice", c.advice}});
+  j["outlying_conditions"] = outc;
+  const auto& cc = r.condition_check;
+  j["condition_check"] = {
+      {"checked", cc.checked},
+      {"condition", cc.checked ? point(r.factors, r.per_condition[static_cast<std::size_t>(cc.condition)].x)
+                               : json(nullptr)},
+      {"p_without", num(cc.p_without)}, {"p_holm_without", num(cc.p_holm_without)},
+      {"delta_bic_without", num(cc.delta_bic_without)}, {"survives", cc.survives}, {"message", cc.message}};
   json where = json::array();
   for (const auto& w : r.unexplained.where)
     where.push_back({{"condition", point(r.factors, w.x)}, {"residual", num(w.residual)}, {"z", num(w.z)}});
   j["unexplained"] = {{"present", r.unexplained.present}, {"size_rms", num(r.unexplained.size_rms)},
                       {"size_relative", num(r.unexplained.size_relative)}, {"where", where},
+                      {"p_without_outlying", num(r.unexplained.p_without_outlying)},
                       {"advice", r.unexplained.advice}};
   j["added"] = r.added ? json(*r.added) : json(nullptr);
   j["attribution"] = r.attribution;

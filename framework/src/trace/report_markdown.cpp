@@ -74,19 +74,42 @@ std::string trace_to_markdown(const TraceResult& r, const std::string& title) {
     for (const auto& p : r.not_separable) m += fmt::format("- {} vs {}: cos = {}; {}\n", p.a, p.b, g4(p.cos), p.advice);
   }
   if (!r.confounded.empty()) {
-    m += "\n**Confounded with the declared terms** (not attributed):\n\n";
+    m += "\n**Confounded with the declared terms** (candidates and declared covariates, whatever the lack-of-fit "
+         "test says; not attributed):\n\n";
     for (const auto& c : r.confounded) m += fmt::format("- {}\n", c.advice);
   }
   m += fmt::format("\n## 4. Decision\n\n{}\n\n", r.decision);
   if (r.influence.checked) m += fmt::format("Influence check: {}.\n\n", r.influence.message);
+  if (r.condition_check.checked) m += fmt::format("Outlying-condition check: {}.\n\n", r.condition_check.message);
   if (r.unexplained.present) {
     m += fmt::format("**Unexplained discrepancy**: RMS {} ({} × pure-error sd) beyond replicate noise. Largest "
                      "standardised condition residuals:\n\n| condition | residual | z |\n|---|---|---|\n",
                      g4(r.unexplained.size_rms), g4(r.unexplained.size_relative));
     for (const auto& w : r.unexplained.where)
       m += fmt::format("| {} | {} | {} |\n", pt(r.factors, w.x), g4(w.residual), g4(w.z));
-    m += "\nNone of the candidates explains it: add runs near these conditions or consider effects outside the "
-         "candidate list.\n\n";
+    if (r.outlying_conditions.empty())
+      m += "\nNone of the candidates explains it: add runs near these conditions or consider effects outside the "
+           "candidate list.\n\n";
+    else
+      m += fmt::format("\nIt is carried by the outlying condition{} below: re-run {} and trace again (runs near {} "
+                       "would not mend a bad run). Without {} the lack of fit p = {}.\n\n",
+                       r.outlying_conditions.size() == 1 ? "" : "s",
+                       r.outlying_conditions.size() == 1 ? "that run" : "those runs",
+                       r.outlying_conditions.size() == 1 ? "it" : "them", r.outlying_conditions.size() == 1 ? "it" : "them",
+                       g4(r.unexplained.p_without_outlying));
+  }
+  m += "Outlying conditions (condition mean vs the final model fitted without it, pure-error sd, Bonferroni "
+       "threshold): ";
+  if (r.outlying_conditions.empty()) m += "none.\n\n";
+  else {
+    m += "\n\n| condition | n | residual | t | threshold | Bonferroni p |\n|---|---|---|---|---|---|\n";
+    for (const auto& c : r.outlying_conditions)
+      m += fmt::format("| {} | {} | {} | {} | {} | {} |\n",
+                       pt(r.factors, r.per_condition[static_cast<std::size_t>(c.condition)].x), c.n, g4(c.residual),
+                       g4(c.t), g4(c.threshold), g4(c.p_bonferroni));
+    m += "\n";
+    for (const auto& c : r.outlying_conditions) m += fmt::format("- {}\n", c.advice);
+    m += "\n";
   }
   m += "Outlying runs (externally studentised residual of the final model, Bonferroni threshold): ";
   if (r.outliers.empty()) m += "none.\n\n";

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -25,6 +26,32 @@ std::string point_text(const std::vector<std::string>& f, const Eigen::VectorXd&
   std::string s;
   for (std::size_t i = 0; i < f.size(); ++i) s += fmt::format("{}{} = {:g}", i ? ", " : "", f[i], x(static_cast<long>(i)));
   return s;
+}
+
+// Names the conditions of the final model that are outlying as a whole (a bad run moves a condition mean, not
+// its spread) with the advice to re-run them; a condition for which a candidate was refused stays named even if
+// the declared model alone does not flag it, since the decision points at it.
+void name_outlying_conditions(TraceResult& R, const ModelForm& f, const VariantFit& fit, const TraceData& d,
+                              const TraceOptions& o, const std::optional<OutlyingCondition>& refused_for) {
+  R.outlying_conditions = outlying_conditions(f, fit, d, R.heteroscedasticity.weights, o.alpha);
+  if (refused_for && std::none_of(R.outlying_conditions.begin(), R.outlying_conditions.end(),
+                                  [&](const OutlyingCondition& c) { return c.condition == refused_for->condition; }))
+    R.outlying_conditions.push_back(*refused_for);
+  if (R.outlying_conditions.empty()) return;
+  std::string where;
+  for (const auto& c : R.outlying_conditions) {
+    R.warnings.push_back("outlying condition: " + c.advice);
+    where += fmt::format("{}{} (t = {:.3g})", where.empty() ? "" : "; ",
+                         point_text(d.factors, d.conditions.row(c.condition).transpose()), c.t);
+  }
+  R.steps.push_back(fmt::format("6. outlying as a whole (condition mean vs the model fitted without it, Bonferroni over "
+                                "{} conditions): {}; re-run {}", R.outlying_conditions.front().tested, where,
+                                R.outlying_conditions.size() == 1 ? "that run" : "those runs"));
+  if (!refused_for)
+    R.decision += fmt::format(" The condition{} {} {} outlying as a whole: re-run {} (a bad run is not mended by "
+                              "runs near it).", R.outlying_conditions.size() == 1 ? "" : "s", where,
+                              R.outlying_conditions.size() == 1 ? "is" : "are",
+                              R.outlying_conditions.size() == 1 ? "that run" : "those runs");
 }
 }  // namespace
 
@@ -56,6 +83,11 @@ TraceResult run_trace(const TraceData& data, const SurrogateModel& m, const std:
   // Build every candidate column now, so that unusable candidates fail before any work (bad input, exit 2).
   for (const auto& c : candidates)
     if (c.is_linear()) (void)candidate_column(m, d, c);
+  // Confounding of candidate columns and declared covariates with the declared terms is a property of the design
+  // and the covariates, not of the residual: reported whatever the lack-of-fit gate says (a covariate that tracks a
+  // factor hands its effect to that factor's coefficient and leaves no lack of fit to flag).
+  R.confounded = confounded_columns(m, d, candidates, o);
+  for (const auto& c : R.confounded) R.warnings.push_back("confounding: " + c.advice);
 
   // Step 1: calibrate the declared model.
   const ModelForm f0 = declared_form(m, d);
@@ -93,15 +125,20 @@ TraceResult run_trace(const TraceData& data, const SurrogateModel& m, const std:
     R.per_condition.push_back(row);
   }
   R.error_after = R.error_before;
-  // Outlying runs of the final model, and an unexplained discrepancy when the residual stays significant.
+  // A condition that was outlying in the model of a refused candidate (the refusal named it as a bad run).
+  std::optional<OutlyingCondition> refused_for;
+  // Outlying runs and conditions of the final model, and an unexplained discrepancy when the residual stays
+  // significant.
   auto finish = [&](const ModelForm& f, const VariantFit& fit, bool after) {
     R.outliers = outlying_runs(f, fit, d, o.alpha);
     for (const auto& out : R.outliers) R.warnings.push_back("outlier: " + out.advice);
+    if (o.condition_outliers) name_outlying_conditions(R, f, fit, d, o, refused_for);
     const bool stays = after ? R.error_after.lack_of_fit.testable && R.error_after.lack_of_fit.p_value < o.alpha
                              : R.significant;
     if (stays) {
-      R.unexplained = unexplained_discrepancy(d, f, fit, R.per_condition, after, o.discrepancy_conditions);
-      R.steps.push_back("6. " + R.unexplained.advice);
+      R.unexplained = unexplained_discrepancy(d, f, fit, R.per_condition, after, o.discrepancy_conditions,
+                                              R.outlying_conditions, o.alpha);
+      R.steps.push_back("7. " + R.unexplained.advice);
     }
     return R;
   };
@@ -187,8 +224,6 @@ TraceResult run_trace(const TraceData& data, const SurrogateModel& m, const std:
     for (std::size_t k = 0; k < idx.size(); ++k) R.candidates[idx[k]].p_holm = adj[k];
     R.screened = static_cast<int>(idx.size());  // the family size of the correction
   }
-  for (const auto& c : R.candidates)
-    if (c.evaluated && is_confounded(c, o)) R.confounded.push_back(separating_run(c, m, d));
   // Not separable: near-collinear signatures over the observations.
   for (std::size_t i = 0; i < R.candidates.size(); ++i)
     for (std::size_t j = i + 1; j < R.candidates.size(); ++j) {
@@ -281,6 +316,30 @@ TraceResult run_trace(const TraceData& data, const SurrogateModel& m, const std:
                               R.influence.source_row ? fmt::format(" (data row {})", R.influence.source_row) : "",
                               R.influence.cooks_distance, R.influence.p_without, R.influence.p_holm_without));
   }
+  const ModelForm f1 = [&] {
+    ModelForm f = candidate_form(m, d, best.candidate);
+    if (f.transform != TransformKind::Identity) f.strength = best.strength_used;
+    return f;
+  }();
+  Transform t1;
+  const VariantFit fit1 = fit_form(f1, d.y, all_rows(d.n()), false, &t1);
+  if (o.condition_outliers) {
+    // A condition still outlying with the candidate on is not what the candidate explains; the candidate must
+    // keep its evidence without it, or it is fitted to that one bad run.
+    for (const auto& c : outlying_conditions(f1, fit1, d, R.heteroscedasticity.weights, o.alpha)) {
+      R.condition_check = condition_deletion_check(best, m, d, o, std::max(1, R.screened), c.condition);
+      R.steps.push_back("4b. " + R.condition_check.message);
+      if (R.condition_check.survives) continue;
+      refused_for = c;
+      return stop(fmt::format("{} explains the residual (p = {:.3g}) only through the condition {}, whose mean is "
+                              "outlying as a whole with {} on (t = {:.3g}, Bonferroni p = {:.3g}): without it p = "
+                              "{:.3g} (Holm {:.3g}); nothing was added. Re-run that run: it looks like a bad run, "
+                              "and neither runs near it nor an effect fitted to it would mend that.",
+                              best.candidate.name, best.p_value, point_text(d.factors, d.conditions.row(c.condition).transpose()),
+                              best.candidate.name, c.t, c.p_bonferroni, R.condition_check.p_without,
+                              R.condition_check.p_holm_without));
+    }
+  }
   R.added = best.candidate.name;
   R.attribution = "unique";
   for (const auto& ns : R.not_separable) {
@@ -292,13 +351,6 @@ TraceResult run_trace(const TraceData& data, const SurrogateModel& m, const std:
         R.alternatives.push_back(other);
       }
   }
-  const ModelForm f1 = [&] {
-    ModelForm f = candidate_form(m, d, best.candidate);
-    if (f.transform != TransformKind::Identity) f.strength = best.strength_used;
-    return f;
-  }();
-  Transform t1;
-  const VariantFit fit1 = fit_form(f1, d.y, all_rows(d.n()), false, &t1);
   R.error_after = error_summary(f1, d, fit1, t1);
   const Eigen::VectorXd loo1 = [&] { bool e; return loo_condition_predictions(f1, d, e); }();
   const Eigen::VectorXd pred1 = condition_means(d, fit1.predicted), loo_pred1 = condition_means(d, loo1);

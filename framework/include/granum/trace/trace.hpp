@@ -23,6 +23,9 @@ struct TraceOptions {
   // Robustness ("a trace that does not fool itself"; docs/trace.md).
   int confirm_max = 12;                // joint refits for at most this many candidates, best score statistic first
   bool influence_check = true;         // the evidence must survive deleting the most influential run (Cook's D)
+  // Each condition mean is tested against the model fitted without it (a whole run gone wrong moves the mean, not
+  // the spread); a candidate must survive deleting a condition that stays outlying in its model.
+  bool condition_outliers = true;
   double vif_limit = 10.0;             // a linear candidate with VIF >= this vs the declared terms is confounded
   bool detect_pseudo_replication = true;
   double pseudo_alpha = 0.01;          // level of the within-run vs between-run spread test
@@ -86,10 +89,12 @@ struct CandidateResult {
   std::string closest_declared;        // that term
 };
 
-// A candidate confounded with the declared model (VIF >= limit or near-collinear with a declared term): the trace
-// refuses to attribute a residual to it and names the run that would separate them.
+// A candidate or declared covariate confounded with the declared model (VIF >= limit or near-collinear with a
+// declared term), reported whatever the lack-of-fit gate says: an effect of it is absorbed by the declared
+// coefficients. The trace refuses to attribute a residual to it and names the run that would separate them.
 struct Confounding {
-  std::string candidate, declared_term;
+  std::string candidate, declared_term;  // candidate: its name ("covariate:W" for a declared covariate W)
+  std::string source = "candidate";    // "candidate" or "declared covariate" (a data column that is no candidate)
   double vif = 0, cos = 0;
   bool has_condition = false;
   Eigen::VectorXd condition;           // actual factor values of the separating run
@@ -103,6 +108,29 @@ struct InfluenceCheck {
   bool checked = false;
   int observation = -1, source_row = 0;  // the most influential run (Cook's distance in the candidate model)
   double cooks_distance = 0;
+  double p_without = 1, p_holm_without = 1, delta_bic_without = 0;
+  bool survives = true;
+  std::string message;
+};
+
+// A condition whose mean departs from the model fitted without it by more than that prediction's error allows
+// (deletion residual against pure error, Bonferroni over the conditions): all its observations moved together, as
+// when the run there went wrong as a whole. Final model, fitting scale.
+struct OutlyingCondition {
+  int condition = -1, n = 0;           // condition index (per_condition order) and its observations
+  double residual = 0;                 // condition mean minus the prediction of the model fitted without it
+  double sd = 0;                       // sd of that residual under the model: s_PE sqrt(1/n_c + x_c'(X'X)^-1_(-c) x_c)
+  double t = 0, df = 0;                // residual / sd; t on the pure-error df under the model
+  double threshold = 0, p_bonferroni = 1;
+  int tested = 0;                      // conditions tested (the Bonferroni family)
+  std::string advice;
+};
+
+// The candidate about to be added must keep its evidence without a condition that is outlying in its model:
+// otherwise it is fitted to one bad run, not to the process.
+struct ConditionCheck {
+  bool checked = false;
+  int condition = -1;                  // the outlying condition deleted (the one that decided)
   double p_without = 1, p_holm_without = 1, delta_bic_without = 0;
   bool survives = true;
   std::string message;
@@ -131,6 +159,7 @@ struct Heteroscedasticity {
   double sd_ratio = 0;                 // largest / smallest condition sd (conditions with n >= 2)
   bool weighted = false;               // the gate used the weighted lack-of-fit test
   LackOfFit weighted_lack_of_fit;      // weights 1/sigma^2(x), log-variance fitted on main effects and squares
+  Eigen::VectorXd weights;             // those weights per observation (mean 1); empty when not weighted
   std::string message;
 };
 
@@ -147,6 +176,8 @@ struct Unexplained {
   double size_rms = 0;                 // sqrt(max(0, SS_LOF - df_LOF * MS_PE) / n): RMS discrepancy beyond noise
   double size_relative = 0;            // size_rms / pure-error sd
   std::vector<DiscrepancyLocation> where;  // largest |z| first
+  // Lack-of-fit p with the outlying conditions left out (NaN when there are none): does more than those runs remain?
+  double p_without_outlying = std::numeric_limits<double>::quiet_NaN();
   std::string advice;
 };
 
@@ -180,12 +211,14 @@ struct TraceResult {
   bool significant = false;
   std::vector<CandidateResult> candidates;  // in ranking order (evaluated first), then not evaluated
   std::vector<NotSeparable> not_separable;
-  std::vector<Confounding> confounded;  // linear candidates confounded with the declared terms
+  std::vector<Confounding> confounded;  // linear candidates and declared covariates confounded with the declared terms
   int screened = 0, refitted = 0;      // candidates screened by the score test; confirmed by a joint refit
   PseudoReplication pseudo_replication;
   Heteroscedasticity heteroscedasticity;
   InfluenceCheck influence;
+  ConditionCheck condition_check;
   std::vector<Outlier> outliers;
+  std::vector<OutlyingCondition> outlying_conditions;  // largest |t| first
   Unexplained unexplained;
 
   std::optional<std::string> added;    // name of the added candidate
