@@ -28,7 +28,7 @@ void usage(std::FILE* to) {
              "                               run a scenario\n"
              "  check SCENARIO [--set key=value]...\n"
              "                               validate a scenario and build its objects, without stepping\n"
-             "  plugins [KIND] | plugins show KIND NAME | plugins --markdown [FILE]\n"
+             "  plugins [KIND] | plugins show KIND NAME | plugins show TABLE | plugins --markdown [FILE]\n"
              "                               list plugins and their parameters\n"
              "  study run STUDY.toml [--resume] [--jobs N]\n"
              "                               run a calibration campaign (design points as scenario runs)\n"

@@ -81,3 +81,9 @@ set_tests_properties("integration: simulation-backed trace finds a hidden effect
 add_test(NAME "integration: no tracked file points outside the repository"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/standalone.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties("integration: no tracked file points outside the repository" PROPERTIES LABELS "integration")
+
+# docs/reference.md is generated from the schemas that validate scenarios: it must be what the build prints.
+add_test(NAME "integration: docs/reference.md is what granum plugins --markdown prints"
+         COMMAND bash -c "diff -u \"$1\" <(\"$0\" plugins --markdown) || { echo 'regenerate: granum plugins --markdown docs/reference.md'; exit 1; }"
+                 $<TARGET_FILE:granum_cli> ${CMAKE_SOURCE_DIR}/docs/reference.md)
+set_tests_properties("integration: docs/reference.md is what granum plugins --markdown prints" PROPERTIES LABELS "integration")

@@ -18,14 +18,17 @@ std::string slurp(const fs::path& p) { return granum::test::slurp_file(p); }
 int run_cli(const std::string& args, const fs::path& log) { return granum::test::run_granum_cli(args, log); }
 
 const std::string kDemo = std::string(GRANUM_SOURCE_DIR) + "/examples/wheat_drum/demo.toml";
+// These tests check what a run reports, not what it measures: 60 seeds instead of the demo's 250 keep them quick,
+// under the sanitizers too.
+const std::string kFew = " --set inserters.fill.count=60";
 
 }  // namespace
 
 TEST_CASE("a run that ends while its pour goes on fails with exit 3, and its AOR samples are not valid", "[contract]") {
   const fs::path d = temp_dir("pour");
-  // 250 seeds at 50 per second: the pour would take 5 s, the run is 0.6 s
-  const int rc = run_cli("run \"" + kDemo + "\" --output \"" + (d / "run").string() +
-                             "\" --set inserters.fill.rate=50.0 --set simulation.duration=0.6 --set observers.aor.start=0.2"
+  // 60 seeds at 50 per second: the pour would take 1.2 s, the run is 0.6 s
+  const int rc = run_cli("run \"" + kDemo + "\" --output \"" + (d / "run").string() + "\"" + kFew +
+                             " --set inserters.fill.rate=50.0 --set simulation.duration=0.6 --set observers.aor.start=0.2"
                              " --set observers.aor.interval=0.1 --threads 1",
                          d / "log.txt");
   const std::string log = slurp(d / "log.txt");
@@ -42,7 +45,8 @@ TEST_CASE("a run that ends while its pour goes on fails with exit 3, and its AOR
 TEST_CASE("a rerun with --force replaces its run folder as a whole and refuses any other folder", "[contract]") {
   const fs::path d = temp_dir("force");
   const fs::path out = d / "run";
-  const std::string base = "run \"" + kDemo + "\" --output \"" + out.string() + "\" --threads 1 --set simulation.duration=0.3"
+  const std::string base = "run \"" + kDemo + "\" --output \"" + out.string() + "\" --threads 1" + kFew +
+                           " --set simulation.duration=0.3"
                            " --set observers.aor.start=0.1 --set observers.aor.interval=0.05";
   REQUIRE(run_cli(base, d / "log1.txt") == 0);
   REQUIRE(fs::exists(out / "aor_sample_4.svg"));
@@ -68,7 +72,8 @@ TEST_CASE("a rerun with --force replaces its run folder as a whole and refuses a
 
 TEST_CASE("results.json names what made it, and bad thread counts and log levels are refused", "[contract]") {
   const fs::path d = temp_dir("prov");
-  REQUIRE(run_cli("run \"" + kDemo + "\" --output \"" + (d / "run").string() + "\" --threads 2 --set simulation.duration=0.2"
+  REQUIRE(run_cli("run \"" + kDemo + "\" --output \"" + (d / "run").string() + "\" --threads 2" + kFew +
+                  " --set simulation.duration=0.2"
                   " --set observers.aor.start=0.15",
                   d / "log.txt") == 0);
   const auto j = nlohmann::json::parse(slurp(d / "run" / "results.json"));

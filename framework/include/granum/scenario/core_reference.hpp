@@ -1,0 +1,33 @@
+#pragma once
+// The reference manual's view of what the core validates itself: the scenario's own tables ([simulation],
+// [checkpoint], [checks], [start], [plugins], [materials.NAME]) with the schemas that validate them, and what each
+// contact model asks of [materials.NAME] and [interactions."a-b"] (the pair parameters: restitution, friction).
+// `granum plugins show` and `granum plugins --markdown` print these, so the manual cannot drift from validation.
+#include <string>
+#include <vector>
+
+#include "granum/export.hpp"
+#include "granum/params.hpp"
+#include "granum/registry.hpp"
+
+namespace granum {
+
+struct CoreSection {
+  std::string table;  // "simulation", "materials.NAME", ...
+  std::string doc;
+  ParamSchema params;
+};
+
+GRANUM_API std::vector<CoreSection> core_sections();
+
+struct ContactParameters {
+  ParamSchema material_params;  // beyond the core's shear_modulus, poisson_ratio, density
+  ParamSchema pair_params;      // [interactions."a-b"]
+  std::string error;            // non-empty when the model could not be built with its defaults
+};
+
+// From the model built with its default parameters (a model's pair parameters may depend on its settings, e.g. the
+// rolling law of hertz_mindlin: the defaults' set is the one shown).
+GRANUM_API ContactParameters contact_parameters(const Registry& registry, const std::string& name);
+
+}  // namespace granum
