@@ -273,6 +273,7 @@ int cmd_fit(const Args& a) {
       write_text(dir / "contour.svg", contour_svg(fit.model, box, co));
     }
     write_text(dir / "predicted_vs_actual.svg", predicted_vs_actual_svg(fit));
+    write_text(dir / "effects.svg", effects_bar_svg(fit));
     write_text(dir / "residuals_vs_run.svg", residuals_vs_run_svg(fit));
     std::cout << "wrote plots to " << dir.string() << "\n";
   }
@@ -517,6 +518,7 @@ int cmd_optimize(const Args& a) {
   if (out["solutions"].size() > show) std::cout << fmt::format("  ... ({} more in the JSON)\n", out["solutions"].size() - show);
 
   // Reference points (e.g. the paper's published optimum): predicted value and distance to the solution set.
+  std::vector<LabelledPoint> reference;  // drawn on the contour plots
   if (a.opt.count("point")) {
     const auto m = key_values(a.opt.at("point"), "point");
     check_factor_names(m, factors, "point");
@@ -526,6 +528,9 @@ int cmd_optimize(const Args& a) {
       x(f) = to_number(m.at(factors[f]), "--point");
     }
     json pj = point_json(x);
+    if (k >= 2)
+      reference.push_back({Eigen::Vector2d(x(0), x(1)),
+                           fmt::format("point {} = {:g}, {} = {:g}", factors[0], x(0), factors[1], x(1))});
     std::cout << "\nReference point";
     for (int f = 0; f < k; ++f) std::cout << fmt::format(" {} = {:.4f}", factors[f], x(f));
     if (nr == 1) std::cout << fmt::format(": predicted {:.4f}", models[0].predict(x));
@@ -551,6 +556,8 @@ int cmd_optimize(const Args& a) {
     for (std::size_t r = 0; r < nr; ++r) {
       if (rg[r].goal.kind == GoalKind::Target) co.targets = {rg[r].goal.target};
       co.marks = {Eigen::Vector2d(best.x(0), best.x(1))};
+      co.marks_label = "best desirability";
+      co.reference = reference;
       co.fixed = best.x;
       const fs::path p = fs::path(a.opt.at("plot-dir")) / (nr == 1 ? "optimize_contour.svg" : fmt::format("optimize_contour_{}.svg", r + 1));
       write_text(p, contour_svg(models[r], box, co));
