@@ -57,26 +57,17 @@ Unexplained unexplained_discrepancy(const TraceData& d, const ModelForm& f, cons
     return u;
   }
   std::vector<int> bad;
-  std::string runs;
-  for (const auto& c : outlying) {
-    bad.push_back(c.condition);
-    std::string p;
-    for (std::size_t i = 0; i < d.factors.size(); ++i)
-      p += fmt::format("{}{} = {:g}", i ? ", " : "", d.factors[i], d.conditions(c.condition, static_cast<long>(i)));
-    runs += fmt::format("{}({}: t = {:.3g})", runs.empty() ? "" : "; ", p, c.t);
-  }
+  for (const auto& c : outlying) bad.push_back(c.condition);
   const LackOfFit rest = lack_of_fit_without(f, fit, d, bad);
   u.p_without_outlying = rest.testable ? rest.p_value : std::numeric_limits<double>::quiet_NaN();
-  const bool more = rest.testable && rest.p_value < alpha;
-  u.advice = size + fmt::format("; it is carried by {} outlying as a whole ({}): re-run {} and trace again (adding "
-                                "runs near {} would not mend a bad run); without {} the lack of fit is {}",
-                                outlying.size() == 1 ? "a condition" : "conditions", runs,
-                                outlying.size() == 1 ? "that run" : "those runs", outlying.size() == 1 ? "it" : "them",
-                                outlying.size() == 1 ? "it" : "them",
-                                !rest.testable ? "not testable"
-                                : more ? fmt::format("still significant (p = {:.3g}): more than those runs is missing; "
-                                                     "consider effects outside the candidate list", rest.p_value)
-                                       : fmt::format("within noise (p = {:.3g})", rest.p_value));
+  const std::string them = outlying.size() == 1 ? "that condition" : "those conditions";
+  u.advice = size + "; it is carried by conditions outlying as a whole: " + outlying_summary(d, outlying) +
+             "; without " + them + " the lack of fit is " +
+             (!rest.testable ? std::string("not testable")
+              : rest.p_value < alpha ? fmt::format("still significant (p = {:.3g}): more is missing than {}; add runs "
+                                                   "near these conditions or consider effects outside the candidate "
+                                                   "list", rest.p_value, them)
+                                     : fmt::format("within noise (p = {:.3g})", rest.p_value));
   return u;
 }
 

@@ -140,7 +140,7 @@ json trace_to_json(const TraceResult& r) {
   json outc = json::array();
   for (const auto& c : r.outlying_conditions)
     outc.push_back({{"condition", point(r.factors, r.per_condition[static_cast<std::size_t>(c.condition)].x)},
-                    {"n", c.n}, {"residual", num(c.residual)}, {"sd", num(c.sd)}, {"t", num(c.t)}, {"df", c.df},
+                    {"n", c.n}, {"runs", c.runs}, {"residual", num(c.residual)}, {"sd", num(c.sd)}, {"t", num(c.t)}, {"df", c.df},
                     {"threshold", num(c.threshold)}, {"p_bonferroni", num(c.p_bonferroni)}, {"tested", c.tested},
                     {"advice", c.advice}});
   j["outlying_conditions"] = outc;

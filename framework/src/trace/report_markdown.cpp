@@ -91,21 +91,19 @@ std::string trace_to_markdown(const TraceResult& r, const std::string& title) {
       m += "\nNone of the candidates explains it: add runs near these conditions or consider effects outside the "
            "candidate list.\n\n";
     else
-      m += fmt::format("\nIt is carried by the outlying condition{} below: re-run {} and trace again (runs near {} "
-                       "would not mend a bad run). Without {} the lack of fit p = {}.\n\n",
-                       r.outlying_conditions.size() == 1 ? "" : "s",
-                       r.outlying_conditions.size() == 1 ? "that run" : "those runs",
-                       r.outlying_conditions.size() == 1 ? "it" : "them", r.outlying_conditions.size() == 1 ? "it" : "them",
+      m += fmt::format("\nIt is carried by the conditions outlying as a whole below (re-run a condition made in one "
+                       "run; runs that depart together are not a bad run). Without them the lack of fit p = {}.\n\n",
                        g4(r.unexplained.p_without_outlying));
   }
   m += "Outlying conditions (condition mean vs the final model fitted without it, pure-error sd, Bonferroni "
        "threshold): ";
   if (r.outlying_conditions.empty()) m += "none.\n\n";
   else {
-    m += "\n\n| condition | n | residual | t | threshold | Bonferroni p |\n|---|---|---|---|---|---|\n";
+    m += "\n\n| condition | n | runs | residual | t | threshold | Bonferroni p |\n|---|---|---|---|---|---|---|\n";
     for (const auto& c : r.outlying_conditions)
-      m += fmt::format("| {} | {} | {} | {} | {} | {} |\n",
-                       pt(r.factors, r.per_condition[static_cast<std::size_t>(c.condition)].x), c.n, g4(c.residual),
+      m += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n",
+                       pt(r.factors, r.per_condition[static_cast<std::size_t>(c.condition)].x), c.n, c.runs,
+                       g4(c.residual),
                        g4(c.t), g4(c.threshold), g4(c.p_bonferroni));
     m += "\n";
     for (const auto& c : r.outlying_conditions) m += fmt::format("- {}\n", c.advice);

@@ -38,6 +38,9 @@ std::vector<Outlier> outlying_runs(const ModelForm& f, const VariantFit& fit, co
 // variance (rows weighted by `weights`, or unweighted when it is empty); Bonferroni over the conditions tested.
 std::vector<OutlyingCondition> outlying_conditions(const ModelForm& f, const VariantFit& fit, const TraceData& d,
                                                    const Eigen::VectorXd& weights, double alpha);
+// One sentence for the report: which runs to re-run (a condition made in one run) and which conditions depart
+// with all their runs (not a bad run).
+std::string outlying_summary(const TraceData& d, const std::vector<OutlyingCondition>& outlying);
 // The candidate's evidence with every observation of condition `condition` deleted (criterion of the influence
 // check: Bonferroni-adjusted p < alpha and delta BIC < 0).
 ConditionCheck condition_deletion_check(const CandidateResult& best, const SurrogateModel& m, const TraceData& d,

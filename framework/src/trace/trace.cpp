@@ -3,6 +3,7 @@
 #include "granum/trace/trace.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -38,20 +39,15 @@ void name_outlying_conditions(TraceResult& R, const ModelForm& f, const VariantF
                                   [&](const OutlyingCondition& c) { return c.condition == refused_for->condition; }))
     R.outlying_conditions.push_back(*refused_for);
   if (R.outlying_conditions.empty()) return;
-  std::string where;
-  for (const auto& c : R.outlying_conditions) {
-    R.warnings.push_back("outlying condition: " + c.advice);
-    where += fmt::format("{}{} (t = {:.3g})", where.empty() ? "" : "; ",
-                         point_text(d.factors, d.conditions.row(c.condition).transpose()), c.t);
+  for (const auto& c : R.outlying_conditions) R.warnings.push_back("outlying condition: " + c.advice);
+  const std::string summary = outlying_summary(d, R.outlying_conditions);
+  R.steps.push_back(fmt::format("6. condition means against the model fitted without them (Bonferroni over {} "
+                                "conditions): {}", R.outlying_conditions.front().tested, summary));
+  if (!refused_for) {
+    std::string sentence = summary;
+    sentence[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(sentence[0])));
+    R.decision += " " + sentence + ".";
   }
-  R.steps.push_back(fmt::format("6. outlying as a whole (condition mean vs the model fitted without it, Bonferroni over "
-                                "{} conditions): {}; re-run {}", R.outlying_conditions.front().tested, where,
-                                R.outlying_conditions.size() == 1 ? "that run" : "those runs"));
-  if (!refused_for)
-    R.decision += fmt::format(" The condition{} {} {} outlying as a whole: re-run {} (a bad run is not mended by "
-                              "runs near it).", R.outlying_conditions.size() == 1 ? "" : "s", where,
-                              R.outlying_conditions.size() == 1 ? "is" : "are",
-                              R.outlying_conditions.size() == 1 ? "that run" : "those runs");
 }
 }  // namespace
 
@@ -324,20 +320,41 @@ TraceResult run_trace(const TraceData& data, const SurrogateModel& m, const std:
   Transform t1;
   const VariantFit fit1 = fit_form(f1, d.y, all_rows(d.n()), false, &t1);
   if (o.condition_outliers) {
-    // A condition still outlying with the candidate on is not what the candidate explains; the candidate must
-    // keep its evidence without it, or it is fitted to that one bad run.
-    for (const auto& c : outlying_conditions(f1, fit1, d, R.heteroscedasticity.weights, o.alpha)) {
+    const std::vector<OutlyingCondition> with_candidate =
+        outlying_conditions(f1, fit1, d, R.heteroscedasticity.weights, o.alpha);
+    // A condition still outlying with the candidate on is not what the candidate explains: it must keep its
+    // evidence without it, or it is fitted to that one bad run.
+    for (const auto& c : with_candidate) {
       R.condition_check = condition_deletion_check(best, m, d, o, std::max(1, R.screened), c.condition);
       R.steps.push_back("4b. " + R.condition_check.message);
       if (R.condition_check.survives) continue;
       refused_for = c;
       return stop(fmt::format("{} explains the residual (p = {:.3g}) only through the condition {}, whose mean is "
                               "outlying as a whole with {} on (t = {:.3g}, Bonferroni p = {:.3g}): without it p = "
-                              "{:.3g} (Holm {:.3g}); nothing was added. Re-run that run: it looks like a bad run, "
-                              "and neither runs near it nor an effect fitted to it would mend that.",
-                              best.candidate.name, best.p_value, point_text(d.factors, d.conditions.row(c.condition).transpose()),
-                              best.candidate.name, c.t, c.p_bonferroni, R.condition_check.p_without,
-                              R.condition_check.p_holm_without));
+                              "{:.3g} (Holm {:.3g}); nothing was added. {}",
+                              best.candidate.name, best.p_value,
+                              point_text(d.factors, d.conditions.row(c.condition).transpose()), best.candidate.name,
+                              c.t, c.p_bonferroni, R.condition_check.p_without, R.condition_check.p_holm_without,
+                              c.runs == 1 ? "Re-run that run: it looks like a bad run, and neither runs near it nor "
+                                            "an effect fitted to it would mend that."
+                                          : "Its runs depart together: check what they share."));
+    }
+    // A condition outlying under the declared model that the candidate does explain: on a small design a real
+    // effect can rest on one condition (a cubic term on its axial point), and so would a bad run there. The
+    // candidate is added, and the report says which run to repeat to tell them apart.
+    for (const auto& c : outlying_conditions(f0, fit0, d, R.heteroscedasticity.weights, o.alpha)) {
+      if (std::any_of(with_candidate.begin(), with_candidate.end(),
+                      [&](const OutlyingCondition& k) { return k.condition == c.condition; }))
+        continue;
+      const ConditionCheck cc = condition_deletion_check(best, m, d, o, std::max(1, R.screened), c.condition);
+      R.steps.push_back("4b. " + cc.message);
+      if (!R.condition_check.checked || R.condition_check.survives) R.condition_check = cc;
+      if (!cc.survives)
+        R.warnings.push_back(fmt::format(
+            "the evidence for {} rests on the condition {} (without it p = {:.3g}, Holm {:.3g}), which is outlying as a "
+            "whole under the declared model (t = {:.3g}): a bad run there would look the same on this design; re-run "
+            "it to confirm {}", best.candidate.name, point_text(d.factors, d.conditions.row(c.condition).transpose()),
+            cc.p_without, cc.p_holm_without, c.t, best.candidate.name));
     }
   }
   R.added = best.candidate.name;

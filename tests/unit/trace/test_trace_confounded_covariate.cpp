@@ -61,10 +61,11 @@ bool reports_w(const TraceResult& r, const std::string& source = "candidate") {
   if (!granum::test::reduced_size()) CHECK(__VA_ARGS__)
 
 TEST_CASE("a covariate that tracks a factor is reported confounded whatever the lack-of-fit gate says", "[trace][robust][confounded_covariate]") {
-  // W = a + 0.2 N(0, 1) per run (coded A; VIF vs the quadratic ~60) with a real effect 3 per unit of W: A's
-  // coefficient absorbs it, and the gate fires in only ~60 % of sets (on W's scatter about A). W must be reported
-  // confounded in >= 180 of 200 sets (90 %, the target; seen 200), as a candidate and as a declared covariate that
-  // is not a candidate; the gate alone reported it in 124 of 200 (only when it fired, and only as a candidate).
+  // W = a + 0.2 N(0, 1) per run (coded A; VIF vs the quadratic ~46) with a real effect 3 per unit of W: A's
+  // coefficient absorbs most of it, and the gate fires in only ~60 % of sets (on W's scatter about A). W must be
+  // reported confounded in >= 180 of 200 sets (90 %, the target; seen 200), as a candidate and as a declared
+  // covariate that is not a candidate (seen 200), every time the gate is quiet too. Reported only when the gate
+  // fired, it was reported in 124 of 200 as a candidate and never as a declared covariate.
   const auto spec = covariate_data([](double a, double, std::mt19937_64& rng) { return a + 0.2 * synth::gauss(rng); });
   const int seeds = 200;
   int as_candidate = 0, as_declared = 0, quiet_gate = 0, quiet_reported = 0;
@@ -85,8 +86,9 @@ TEST_CASE("a covariate that tracks a factor is reported confounded whatever the 
 }
 
 TEST_CASE("a covariate independent of the factors is not reported confounded", "[trace][robust][confounded_covariate][null]") {
-  // False alarms. W = N(0, 1) per run, independent of the factors (VIF ~2), and W ~ b^3/8 + noise (VIF ~5: related to
-  // B but not confounded), both with the real effect 3. Reported confounded in <= 10 of 200 sets each (5 %).
+  // False alarms. W = N(0, 1) per run, independent of the factors (VIF ~1.7), and W ~ b^3/8 + noise (VIF ~5.5:
+  // related to B but not confounded), both with the real effect 3. Reported confounded in <= 10 of 200 sets each
+  // (5 %; seen 1, a set whose W happens to have VIF 23, and 0).
   const int seeds = 200;
   int independent = 0, related = 0;
   const auto free_w = covariate_data([](double, double, std::mt19937_64& rng) { return synth::gauss(rng); });

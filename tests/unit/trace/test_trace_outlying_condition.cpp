@@ -27,13 +27,15 @@ TraceResult trace(const TraceData& d, const TraceOptions& o = {}) {
 }
 std::uint64_t n_seeds(std::uint64_t n) { return granum::test::reduced_size() ? std::max<std::uint64_t>(2, n / 25) : n; }
 
-// The paper's design: 13 runs x 4 observations, sigma 0.5, the declared quadratic true; `shift` added to all four
-// observations of the factorial run `corner` (0..3 in the CCD's standard order).
-robust::Spec bad_run(int corner, double shift) {
+// The paper's design: 13 runs x 4 replicate observations (one data row per run, as wide replicate columns), sigma
+// 0.5, the declared quadratic true; `shift` added to all four observations of the run at design point `point`
+// (0..3 factorial, 4..7 axial in the CCD's standard order).
+robust::Spec bad_run(int point, double shift) {
   const Eigen::MatrixXd c = synth::ccd_coded();
-  const double ca = c(corner, 0), cb = c(corner, 1);
+  const double ca = c(point, 0), cb = c(point, 1);
   robust::Spec s;
   s.replicates = 4;
+  s.rows = true;
   s.mean = [=](double a, double b) { return synth::quadratic(a, b) + (a == ca && b == cb ? shift : 0.0); };
   return s;
 }
@@ -50,16 +52,16 @@ bool is_corner(const TraceResult& r, int condition, int corner) {
 
 TEST_CASE("a whole bad run is named as an outlying condition, to be re-run, and no effect is fitted to it", "[trace][robust][bad_run]") {
   // Shift +4 on all 4 observations of one factorial run (the corner rotates with the seed): 8 sigma on each
-  // observation, 16 on the run mean, about 10 on the mean's deletion residual (the quadratic fitted without that
-  // corner predicts it with sd ~0.4). The observation-level test names one of its observations in ~7 % of sets.
-  // Detection: the shifted corner is the first outlying condition in >= 80 of 100 sets (the target; seen 100); the
-  // report then says to re-run it (trace.json and Markdown), the unexplained-discrepancy advice does not say "add
-  // runs near these conditions", and nothing is added (<= 5: an effect fitted to one run is what the rule prevents;
-  // without the rule effects are added, seen 12). Without the condition-level test the corner is never named.
+  // observation, 16 on the run mean, t ~ 13 on the mean's deletion residual. The observation-level test names one
+  // of its observations in ~14 % of sets. Detection: the shifted run is the first outlying condition in >= 80 of
+  // 100 sets (the target; seen 99: in one set the spread test takes the rows for sub-samples and the 13 run means
+  // leave 4 df of pure error); the report then names it with the advice to re-run it (trace.json and Markdown),
+  // the unexplained-discrepancy advice does not say "add runs near these conditions", and nothing is added (<= 5;
+  // seen 0). Without the condition-level test the run is never named: the hole this test closes.
   const int seeds = 100;
   TraceOptions off;
   off.condition_outliers = false;
-  int named = 0, advised = 0, add_runs_near = 0, added = 0, added_without = 0, named_without = 0, observation = 0;
+  int named = 0, advised = 0, add_runs_near = 0, added = 0, named_without = 0, observation = 0;
   for (std::uint64_t seed = 6000; seed < 6000 + n_seeds(seeds); ++seed) {
     const int corner = static_cast<int>(seed % 4);
     const auto d = robust::generate(seed, bad_run(corner, 4.0));
@@ -68,34 +70,65 @@ TEST_CASE("a whole bad run is named as an outlying condition, to be re-run, and 
     named += first;
     for (const auto& o : r.outliers) observation += is_corner(r, o.condition, corner);
     if (first) {
+      // Named in trace.json (condition, one run, re-run advice) and in the Markdown report.
       const auto j = trace_to_json(r);
-      const std::string md = trace_to_markdown(r);
       const auto& oc = j["outlying_conditions"][0];
-      advised += oc["condition"]["A"].get<double>() == r.per_condition[static_cast<std::size_t>(r.outlying_conditions.front().condition)].x(0) &&
-                 oc["advice"].get<std::string>().find("re-run it") != std::string::npos &&
-                 md.find("Outlying conditions") != std::string::npos && md.find("re-run that run") != std::string::npos;
+      const auto& x = r.per_condition[static_cast<std::size_t>(r.outlying_conditions.front().condition)].x;
+      const std::string& advice = r.outlying_conditions.front().advice;
+      advised += oc["condition"]["A"].get<double>() == x(0) && oc["condition"]["B"].get<double>() == x(1) &&
+                 oc["runs"] == 1 && advice.find("re-run it") != std::string::npos &&
+                 trace_to_markdown(r).find(advice) != std::string::npos;
+      add_runs_near += r.unexplained.advice.find("add runs near") != std::string::npos;
     }
-    add_runs_near += r.unexplained.advice.find("add runs near") != std::string::npos;
     added += r.added.has_value();
-    const auto u = trace(d, off);
-    named_without += !u.outlying_conditions.empty();
-    added_without += u.added.has_value();
+    named_without += !trace(d, off).outlying_conditions.empty();
   }
   WARN("bad run (+4 on one factorial run, 4 obs): named first " << named << "/" << seeds << ", re-run advised "
-       << advised << ", 'add runs near' advised " << add_runs_near << ", added " << added << " (without the "
-       << "condition test: named " << named_without << ", added " << added_without << "); observations of it named "
-       << observation);
+       << advised << ", 'add runs near' advised " << add_runs_near << ", added " << added << "; without the "
+       << "condition test named " << named_without << "; observations of it named " << observation);
   RATE_CHECK(named >= 80);
   RATE_CHECK(advised == named);
   RATE_CHECK(add_runs_near == 0);
   RATE_CHECK(added <= 5);
-  RATE_CHECK(named_without == 0);  // the hole the test closes
+  RATE_CHECK(named_without == 0);
+}
+
+TEST_CASE("a bad axial run: an effect fitted to it comes with the run to re-run", "[trace][robust][bad_run]") {
+  // Shift +4 on the 4 observations of the axial run (+2, 0). On a 13-run CCD a cubic or quartic term in A rests on
+  // that one axial condition, and so does a bad run there: with the candidate on, the condition is no longer
+  // testable (its prediction from the other conditions is an extrapolation), so the data cannot refuse the term.
+  // Whenever a term is added, the report must say that its evidence rests on the outlying condition and name it to
+  // be re-run (every time; seen 29 added, 33 without the condition test and then without a warning). When nothing
+  // is added the run is named as outlying in >= 80 % of those sets (seen 70 of 71).
+  const int seeds = 100;
+  TraceOptions off;
+  off.condition_outliers = false;
+  int added = 0, flagged_rest = 0, not_added = 0, named = 0, added_without = 0;
+  for (std::uint64_t seed = 6200; seed < 6200 + n_seeds(seeds); ++seed) {
+    const auto d = robust::generate(seed, bad_run(5, 4.0));
+    const auto r = trace(d);
+    added_without += trace(d, off).added.has_value();
+    if (r.added) {
+      ++added;
+      flagged_rest += std::any_of(r.warnings.begin(), r.warnings.end(), [](const std::string& w) {
+        return w.find("rests on the condition A = 0.6, B = 0.3") != std::string::npos && w.find("re-run") != std::string::npos;
+      });
+    } else {
+      ++not_added;
+      named += !r.outlying_conditions.empty() && std::abs(r.per_condition[static_cast<std::size_t>(
+                                                     r.outlying_conditions.front().condition)].x(0) - 0.6) < 1e-12;
+    }
+  }
+  WARN("bad axial run: added " << added << " (flagged as resting on it " << flagged_rest << "; without the condition "
+       << "test added " << added_without << ", unflagged); not added " << not_added << ", of which the run named " << named);
+  RATE_CHECK(flagged_rest == added);
+  RATE_CHECK(named >= 8 * not_added / 10);
 }
 
 TEST_CASE("outlying conditions: false alarms on clean data stay at the test's level", "[trace][robust][bad_run][null]") {
-  // The same design without a shift. Under the declared model each condition's t is exactly t on the pure-error df
-  // and Bonferroni over the 13 conditions bounds the family-wise rate by alpha = 5 %. Bound: 16 of 200 (8 %;
-  // P(Bin(200, .05) >= 17) = 0.024).
+  // The same design without a shift. Under the declared model each condition's first-step t is exactly t on the
+  // pure-error df, and Bonferroni over the 9 conditions (the 5 centre runs share one) bounds the family-wise rate by
+  // alpha = 5 %. Bound: 16 of 200 (8 %; P(Bin(200, .05) >= 17) = 0.024). Seen 6.
   const int seeds = 200;
   int flagged = 0, added = 0;
   for (std::uint64_t seed = 7000; seed < 7000 + n_seeds(seeds); ++seed) {

@@ -114,10 +114,12 @@ struct InfluenceCheck {
 };
 
 // A condition whose mean departs from the model fitted without it by more than that prediction's error allows
-// (deletion residual against pure error, Bonferroni over the conditions): all its observations moved together, as
-// when the run there went wrong as a whole. Final model, fitting scale.
+// (deletion residual against pure error, sequential Bonferroni over the conditions): all its observations moved
+// together, as when the run there went wrong as a whole. Final model, fitting scale.
 struct OutlyingCondition {
   int condition = -1, n = 0;           // condition index (per_condition order) and its observations
+  int runs = 1;                        // independent runs among them (run ids or data rows; else each observation):
+                                       // one run = a bad run to re-run; several = they depart together
   double residual = 0;                 // condition mean minus the prediction of the model fitted without it
   double sd = 0;                       // sd of that residual under the model: s_PE sqrt(1/n_c + x_c'(X'X)^-1_(-c) x_c)
   double t = 0, df = 0;                // residual / sd; t on the pure-error df under the model
@@ -126,11 +128,12 @@ struct OutlyingCondition {
   std::string advice;
 };
 
-// The candidate about to be added must keep its evidence without a condition that is outlying in its model:
-// otherwise it is fitted to one bad run, not to the process.
+// The candidate about to be added, refitted with every observation of an outlying condition deleted. A condition
+// still outlying with the candidate on must not carry its evidence (else it is fitted to one bad run and refused);
+// one outlying only under the declared model may (a cubic term rests on its axial run): then a warning names it.
 struct ConditionCheck {
   bool checked = false;
-  int condition = -1;                  // the outlying condition deleted (the one that decided)
+  int condition = -1;                  // the outlying condition deleted (the refusing one, else one that failed)
   double p_without = 1, p_holm_without = 1, delta_bic_without = 0;
   bool survives = true;
   std::string message;
@@ -218,7 +221,7 @@ struct TraceResult {
   InfluenceCheck influence;
   ConditionCheck condition_check;
   std::vector<Outlier> outliers;
-  std::vector<OutlyingCondition> outlying_conditions;  // largest |t| first
+  std::vector<OutlyingCondition> outlying_conditions;  // in the order flagged (sequential test: largest |t| first)
   Unexplained unexplained;
 
   std::optional<std::string> added;    // name of the added candidate
