@@ -20,7 +20,7 @@ reduced="${GRANUM_TEST_REDUCED:-0}"
 seeds="101 102 103 104"
 if [ "$reduced" = "1" ]; then
   seeds="101 102"
-  sed -i 's/^replicates = 2$/replicates = 1\nset = ["simulation.duration=1.0", "observers.aor.samples=4"]/' "$work/positive.toml"
+  sed -i 's/^replicates = 2$/replicates = 1\nset = ["simulation.duration=0.7", "observers.aor.start=0.3", "observers.aor.samples=4", "inserters.fill.count=100"]/' "$work/positive.toml"
 fi
 
 # measured.csv at A = 0.5 and the given grain-y friction (two runs at a time; rows in a fixed order).
@@ -28,7 +28,7 @@ measure() {
   local out="$1" yf="$2" m s
   mkdir -p "$work/data"
   local extra=()
-  [ "$reduced" = "1" ] && extra=(--set simulation.duration=1.0 --set observers.aor.samples=4)
+  [ "$reduced" = "1" ] && extra=(--set simulation.duration=0.7 --set observers.aor.start=0.3 --set observers.aor.samples=4 --set inserters.fill.count=100)
   for m in w x y z; do
     for s in $seeds; do
       local dir="$work/data/$m.$yf.$s"

@@ -47,7 +47,7 @@ TEST_CASE("tilted demo drum: the AOR next to the base rises with the wall fricti
           std::string("\"") + GRANUM_EXE + "\" run \"" + GRANUM_SOURCE_DIR + "/examples/wheat_drum/demo.toml\" --output \"" +
           out.string() + "\" --threads 2 --set walls.drum.plate_angle_deg=45.0 --set simulation.seed=" +
           std::to_string(seeds[s]) + " --set 'interactions.\"wheat-steel\".static_friction=" + std::to_string(mu[k]) + "'" +
-          (reduced ? " --set simulation.duration=0.5 --set observers.aor.start=0.2 --set inserters.fill.count=60" : "") +
+          (reduced ? " --set simulation.duration=0.5 --set observers.aor.start=0.2 --set inserters.fill.count=60 --threads 1" : "") +
           " > \"" + (d / "log.txt").string() + "\" 2>&1";
       const int rc = std::system(cmd.c_str());
       INFO(slurp(d / "log.txt"));

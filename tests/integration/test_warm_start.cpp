@@ -25,13 +25,27 @@ int run_cli(const std::string& args, const fs::path& log) { return granum::test:
 nlohmann::json results(const fs::path& run) { return nlohmann::json::parse(slurp(run / "results.json")); }
 
 
-// The bed once for all test cases: 150 seeds poured and turned 1.2 s with wheat-wheat friction 0.15.
+// The drum's size in these tests. Under the sanitizers (GRANUM_TEST_REDUCED=1) 60 seeds and shorter runs walk the
+// same code; the assertions on what the bed measures are made at full size.
+struct DrumSize {
+  int bodies;
+  double bed_s, run_s;  // simulated time of the bed run and of each warm run
+};
+DrumSize drum_size() { return granum::test::reduced_size() ? DrumSize{60, 0.4, 0.35} : DrumSize{150, 1.2, 1.2}; }
+
+// The bed once for all test cases: the seeds poured and turned with wheat-wheat friction 0.15.
 const fs::path& bed_run() {
   static const fs::path dir = [] {
     const fs::path d = temp_dir("bed");
-    fs::copy_file(fs::path(GRANUM_TEST_DATA_DIR) / "scenarios" / "warm_drum.toml", d / "drum.toml");
+    const fs::path drum = fs::path(GRANUM_TEST_DATA_DIR) / "scenarios" / "warm_drum.toml";
+    if (granum::test::reduced_size())
+      std::ofstream(d / "drum.toml") << "extends = \"" << drum.string() << "\"\n[simulation]\nduration = "
+                                     << drum_size().run_s << "\nthreads = 1\n[inserters.fill]\ncount = "
+                                     << drum_size().bodies << "\n[observers.aor]\nstart = 0.1\ninterval = 0.1\n";
+    else
+      fs::copy_file(drum, d / "drum.toml");
     const int rc = run_cli("run \"" + (d / "drum.toml").string() + "\" --output \"" + (d / "run").string() +
-                              "\" --set start.save_bed=true",
+                              "\" --set start.save_bed=true --set simulation.duration=" + std::to_string(drum_size().bed_s),
                           d / "log.txt");
     INFO(slurp(d / "log.txt"));
     REQUIRE(rc == 0);
@@ -60,15 +74,15 @@ TEST_CASE("a warm start takes the bed's bodies and the scenario's own friction",
     INFO(log);
     REQUIRE(rc == 0);
     const auto j = results(out);
-    CHECK(j["bodies"].get<int>() == 150);              // the bed's bodies, none poured in addition
+    CHECK(j["bodies"].get<int>() == drum_size().bodies);  // the bed's bodies, none poured in addition
     CHECK(j["warm_start"]["bed"].get<std::string>().find("bed.gck") != std::string::npos);
     CHECK(j["warm_start"]["settle_s"].get<double>() == Approx(0.4));
     CHECK(log.find("warm start from") != std::string::npos);
     CHECK(log.find("pouring") == std::string::npos);   // the inserter did not run
     // the run started where the bed ended (its clock, so the drum's angle, goes on), plus the settling
     const double bed_time = j["warm_start"]["bed_time_s"].get<double>();
-    CHECK(bed_time == Approx(1.2).margin(1e-3));
-    CHECK(j["simulated_time_s"].get<double>() == Approx(bed_time + 0.4 + 1.2).margin(1e-3));
+    CHECK(bed_time == Approx(drum_size().bed_s).margin(1e-3));
+    CHECK(j["simulated_time_s"].get<double>() == Approx(bed_time + 0.4 + drum_size().run_s).margin(1e-3));
     aor[k] = j["results"]["aor.aor_mean_deg"].get<double>();
   }
   INFO("AOR from the bed: mu 0.05 -> " << aor[0] << " deg, mu 0.6 -> " << aor[1] << " deg");
@@ -84,7 +98,8 @@ TEST_CASE("a bed from another vessel, body count or a non-bed file is refused at
   };
   for (const Case& c : {Case{"--set walls.drum.inner_diameter=0.06", "walls.drum.inner_diameter"},
                         Case{"--set walls.drum.plate_angle_deg=45.0", "walls.drum.plate_angle_deg"},
-                        Case{"--set inserters.fill.count=149", "150 bodies"},
+                        Case{"--set inserters.fill.count=" + std::to_string(drum_size().bodies - 1),
+                             std::to_string(drum_size().bodies) + " bodies"},
                         Case{"--set shapes.wheat.diameter_reductions=[0.3e-3,0.9e-3,1.6e-3]", "shape catalogue differs"}}) {
     const fs::path out = d / "out";
     const int rc = run_cli("run \"" + (b / "drum.toml").string() + "\" --bed \"" + bed + "\" --output \"" +
@@ -150,7 +165,8 @@ TEST_CASE("duration = auto ends the run after the last AOR sample of a steady se
                             "\" --set start.settle=0.1 --set simulation.duration='\"auto\"' --set simulation.max_duration=20"
                             " --set observers.aor.steady=true --set observers.aor.steady_window=0.3"
                             " --set observers.aor.probe_interval=0.05"
-                            " --set observers.aor.steady_tolerance=3.0 --set observers.aor.start=0",
+                            " --set observers.aor.steady_tolerance=3.0 --set observers.aor.start=0"
+                            " --set observers.aor.interval=0.3",
                         d / "log.txt");
   const std::string log = slurp(d / "log.txt");
   INFO(log);
@@ -213,7 +229,7 @@ model = "quadratic"
     if (!e.is_directory() || e.path().filename() == "bed") continue;
     const auto j = results(e.path());
     CHECK(fs::equivalent(j["warm_start"]["bed"].get<std::string>(), bed));
-    CHECK(j["bodies"].get<int>() == 150);
+    CHECK(j["bodies"].get<int>() == drum_size().bodies);
     digests.push_back(j["state_digest"].get<std::string>());
   }
   CHECK(digests.size() == 6);

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <span>
 #include <string>
 #include <unordered_map>
@@ -74,7 +75,10 @@ inline BedMetrics bed_metrics(const SimView& v, const Wall& drum_wall, int n = 6
   const Real cell = std::max(rmean, 1e-6);
   auto key = [&](Real a, Real b) {
     const auto i = static_cast<long long>(std::floor(a / cell)), j = static_cast<long long>(std::floor(b / cell));
-    return (i + (1ll << 31)) * (1ll << 32) + (j + (1ll << 31));
+    // column (i, j) packed into 64 bits; in unsigned arithmetic, as (i + 2^31) * 2^32 overflows a signed 64-bit
+    // integer for every i >= 0 (C++20 converts the result back modulo 2^64: the same keys as before)
+    const auto u = static_cast<std::uint64_t>(i + (1ll << 31)), w = static_cast<std::uint64_t>(j + (1ll << 31));
+    return static_cast<long long>((u << 32) + w);
   };
   std::unordered_map<long long, Real> top;
   for (std::size_t s = 0; s < sp.size(); ++s) {
