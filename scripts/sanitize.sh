@@ -27,8 +27,8 @@ wanted=${GRANUM_ASAN_TARGETS:-}
 # engine/simulation.cpp: 22.6 s vs 29.8 s).
 # Unity build (CMAKE_UNITY_BUILD): each target's files compiled as a few merged files, so the heavy headers (Eigen,
 # fmt, spdlog, toml++, Catch2) are parsed a few times per target instead of once per file; the instrumented build
-# was the longest part of CI (docs/performance.md, "The CI script"). The Release build of scripts/test.sh stays file by
-# file: it is the one that catches a file missing an #include that a unity batch would hide.
+# was the longest part of CI (docs/performance.md, "The CI script"). The Release build of scripts/test.sh is a unity
+# build too; the README's build (file by file) is the one that catches a file missing an #include.
 # GRANUM_ISA_VARIANTS=OFF: the AVX2 copies of the engine and the contact plugins are the same sources as the baseline
 # builds checked here; the Release pass runs them (and checks their bits against the baseline's).
 cxx=${GRANUM_ASAN_CXX:-clang++-14}

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The one command that installs the dependencies, builds Granum and runs every test (README; .ci/run calls it):
-#   1. Release build with -Wall -Wextra -Wpedantic -Werror, the whole test suite;
+#   1. Release build with -Wall -Wextra -Wpedantic -Werror (a unity build; GRANUM_TEST_UNITY=OFF: file by file), the
+#      whole test suite;
 #   2. the whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer (scripts/sanitize.sh, build-asan);
 #   3. the libFuzzer targets for the scenario loader and the STL/CSV readers, 20 s each (scripts/fuzz.sh).
 #   GRANUM_TEST_SANITIZE=0 scripts/test.sh   skips step 2;  GRANUM_TEST_FUZZ=0 skips step 3
@@ -9,7 +10,10 @@ cd "$(dirname "$0")/.."
 jobs=$(nproc 2>/dev/null || echo 2)
 scripts/install_deps.sh
 start=$(date +%s)
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DGRANUM_WERROR=ON
+# Unity build (each target's files merged into a few, so the heavy headers are parsed a few times per target): CI's
+# time limit is 20 minutes on 2 cores. It also catches two files of one target that define the same internal name.
+# A file missing an #include that a merged neighbour provides is caught by the file-by-file build of the README.
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DGRANUM_WERROR=ON -DCMAKE_UNITY_BUILD="${GRANUM_TEST_UNITY:-ON}"
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs" --timeout 900
 echo "test.sh: release build + suite: $(( $(date +%s) - start )) s"
