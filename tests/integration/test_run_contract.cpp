@@ -174,6 +174,8 @@ TEST_CASE("a time step over the stability limit is refused with exit 2 before a 
   INFO(log);
   CHECK(rc == 2);
   CHECK_FALSE(fs::exists(d / "run"));
+  // found by the engine, placed where the user wrote it (was "<input>: error: time_step")
+  CHECK(log.find("cli:--set simulation.dt=1e-3: error: simulation.dt: time step") != std::string::npos);
   // the instability of the health-check test: its message once on the terminal (and once in granum.log)
   rc = run_cli("run \"" + kDemo + "\" --output \"" + (d / "run2").string() +
                    "\" --set simulation.duration=0.01 --set inserters.fill.initial_speed=1e4 --set inserters.fill.count=5"
@@ -201,5 +203,25 @@ TEST_CASE("log level debug says where each plugin came from, and info does not",
   CHECK(debug.find("walls.drum: drum from ") != std::string::npos);
   CHECK(debug.find("observers.aor: aor from ") != std::string::npos);
   CHECK(info.find(" from ") == std::string::npos);
+  fs::remove_all(d);
+}
+
+TEST_CASE("a run of no steps and an infinite parameter are refused at their key with exit 2", "[contract]") {
+  const fs::path d = temp_dir("nosteps");
+  struct Case {
+    std::string set, key, text;
+  };
+  for (const Case& c : {Case{"materials.wheat.density=1e300", "simulation.duration", "shorter than one time step"},
+                        Case{"simulation.duration=1e-300", "simulation.duration", "shorter than one time step"},
+                        Case{"walls.drum.rpm=inf", "walls.drum.rpm", "not finite"},
+                        Case{"walls.drum.rpm=-inf", "walls.drum.rpm", "not finite"}}) {
+    const int rc = run_cli("run \"" + kDemo + "\" --output \"" + (d / "run").string() + "\" --set " + c.set, d / "log.txt");
+    const std::string log = slurp(d / "log.txt");
+    INFO(c.set << "\n" << log);
+    CHECK(rc == 2);
+    CHECK(log.find(c.key + ": ") != std::string::npos);
+    CHECK(log.find(c.text) != std::string::npos);
+    CHECK_FALSE(fs::exists(d / "run"));
+  }
   fs::remove_all(d);
 }

@@ -215,13 +215,64 @@ RunRecord make_record(const Prepared& p, const RunOptions& opt, const Simulation
   return r;
 }
 
+// Where the user wrote a key: its position in the scenario (or the --set that set it), else that of its nearest
+// parent table, else the scenario file.
+SourceLocation location_in_scenario(const Scenario& sc, const std::string& key_path) {
+  std::vector<std::string> parts = split_key_path(key_path);
+  while (!parts.empty()) {
+    const toml::node* n = &sc.merged;
+    for (const auto& part : parts) {
+      const auto* t = n ? n->as_table() : nullptr;
+      n = t ? t->get(part) : nullptr;
+    }
+    if (n) {
+      std::string path;
+      for (const auto& part : parts) path += (path.empty() ? "" : ".") + part;
+      return location_of(*n, path, &sc.overrides);
+    }
+    parts.pop_back();
+  }
+  return SourceLocation{sc.file.string(), 0, 0};
+}
+
+// The engine and the plugins find some errors only when the objects meet (a time step over the Rayleigh limit, a
+// region too full); they know the key, not the file. Their errors are placed where the key was written.
+[[noreturn]] void rethrow_located(const ConfigError& e, const Scenario& sc) {
+  Diagnostics located;
+  for (Diagnostic d : e.diagnostics().items()) {
+    if (d.key_path == "time_step") d.key_path = "simulation.dt";  // the engine's name for it
+    if (d.where.file.empty()) d.where = location_in_scenario(sc, d.key_path);
+    located.error(d.where, d.key_path, d.message, d.notes);
+  }
+  throw ConfigError(located);
+}
+
+std::unique_ptr<Simulation> build_simulation(SimulationSetup setup, const Scenario& sc) {
+  try {
+    return std::make_unique<Simulation>(std::move(setup));
+  } catch (const ConfigError& e) {
+    rethrow_located(e, sc);
+  }
+}
+
+// A run shorter than one step would end at once and report the bed as it was poured: refused at its duration (it
+// also catches a time step made absurd by a material, e.g. density = 1e300 gives dt ~ 1e144 s).
+void check_steps(const Scenario& sc, const Simulation& sim) {
+  if (sc.run_duration() / sim.dt() >= 1) return;
+  sc.simulation.fail("duration", fmt::format("the run ({:g} s) is shorter than one time step (dt = {:.4g} s = {:.0f} % "
+                                             "of the Rayleigh time): it would run no step",
+                                             sc.run_duration(), sim.dt(), 100.0 * sim.dt() / sim.rayleigh_time()));
+}
+
 }  // namespace
 
 std::string check_scenario(const RunOptions& opt, Runtime& rt, spdlog::logger& log) {
   Prepared p = prepare(opt, rt, log);
   SimulationSetup setup = make_setup(p, opt);
   setup.log = &log;
-  Simulation sim(std::move(setup));  // validates dt against the Rayleigh time, mixes the pair table
+  const auto built = build_simulation(std::move(setup), p.sc);  // checks dt against the Rayleigh time, mixes the pairs
+  const Simulation& sim = *built;
+  check_steps(p.sc, sim);
   std::string out = fmt::format("{}: OK ({} shape classes, {} walls, {} observers; dt = {:.3g} s = {:.0f} % of the "
                                 "Rayleigh time)\n",
                                 p.scenario, sim.shapes().size(), sim.walls().size(), p.sc.observers.size(), sim.dt(),
@@ -252,7 +303,9 @@ RunReport run_scenario(const RunOptions& opt, Runtime& rt, spdlog::logger& log) 
   const bool checkpoints = setup.checkpoint_interval > 0;
   if (checkpoints) setup.checkpoint = [writer](const Simulation& s) { (**writer)(s); };
   // Built before the folder: a time step over the Rayleigh limit, a bad pair table or wall leaves nothing behind.
-  Simulation sim(std::move(setup));
+  const auto built = build_simulation(std::move(setup), p.sc);
+  Simulation& sim = *built;
+  check_steps(p.sc, sim);
 
   // The run is valid as far as it can be known without stepping: only now is an old run folder replaced.
   folder.open();
@@ -289,14 +342,13 @@ RunReport run_scenario(const RunOptions& opt, Runtime& rt, spdlog::logger& log) 
                  p.sc.start.real("settle"));
       }
       sim.insert_initial();
-    } catch (const ConfigError&) {
+    } catch (const ConfigError& e) {
       folder.discard();  // found while inserting (a region too full, bodies that cannot fit): nothing is left
-      throw;
+      rethrow_located(e, p.sc);
     }
-    if (!p.bed && (!restart || p.checkpoint->header.step == 0))
-      log.info("{} {} bodies ({} spheres) at t = {:.3f} s{}", sim.pouring() ? "so far" : "inserted",
-               sim.state().bodies.size(), sim.state().spheres.size(), sim.time(),
-               sim.pouring() ? "; the pour goes on into the run" : "");
+    // (a finished insertion is logged by the engine itself)
+    if (!p.bed && (!restart || p.checkpoint->header.step == 0) && sim.pouring())
+      log.info("the pour goes on into the run ({} bodies in at t = {:.3f} s)", sim.state().bodies.size(), sim.time());
     // the bed is written once the pour is over: after settling, or at the end of the run when pouring went on
     const bool save = p.sc.start.boolean("save_bed");
     const bool bed_now = save && !restart && !sim.pouring() && sim.step_count() > 0;

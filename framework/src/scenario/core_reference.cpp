@@ -17,14 +17,19 @@ std::vector<CoreSection> core_sections() {
           .def("rayleigh:0.30"),
   };
   for (const auto& s : simulation_schema()) simulation.push_back(s);
+  ParamSchema material = {
+      ParamSpec::string("from", "A shipped material (share/materials/NAME.toml: the paper's Table 5; acrylic, pla, "
+                                "soil, steel, wheat) whose values this table takes; keys given beside it override them")
+          .opt(),
+  };
+  for (const auto& s : core_material_schema()) material.push_back(s);
   return {
       {"simulation", "Time, gravity, seed, threads and the neighbour search", simulation},
       {"checkpoint", "Checkpoints for granum run --restart (bit-for-bit continuation)", checkpoint_schema()},
       {"checks", "Instability detection (a failed check stops the run with exit 3)", checks_schema()},
       {"start", "Warm start from a saved bed, and saving the bed of this run", start_schema()},
       {"plugins", "Where plugin libraries are searched", plugins_schema()},
-      {"materials.NAME", "A material; the contact model may ask for more keys (below, per model)",
-       core_material_schema()},
+      {"materials.NAME", "A material; the contact model may ask for more keys (below, per model)", material},
   };
 }
 

@@ -8,6 +8,7 @@
 
 #include "granum/scenario/scenario.hpp"
 #include "scenario/core_schemas.hpp"
+#include "scenario/material_library.hpp"
 
 namespace granum {
 
@@ -401,6 +402,7 @@ Scenario load_scenario(const fs::path& file, const std::vector<Override>& overri
   std::vector<fs::path> chain;
   if (!parse_with_extends(file, sc.merged, diags, chain, {file.string(), 0, 0})) diags.throw_if_any();
   for (const auto& o : overrides) apply_override(sc.merged, o, sc.overrides, diags);
+  expand_material_library(sc.merged, rt.share_dir, sc.overrides, diags);  // [materials.X] from = "steel"
   Ctx c{sc, rt, diags, {}, false};
 
   // Top-level keys.

@@ -24,6 +24,12 @@ bool check_range(const ParamSpec& s, Real v, const SourceLocation& where, const 
     diags.error(where, path, "value is NaN");
     return false;
   }
+  // no parameter means anything at infinity (rpm = inf passed, then blew up the run at its first step)
+  if (std::isinf(v)) {
+    diags.error(where, path, fmt::format("value {} is not finite: expected a number{}", v > 0 ? "inf" : "-inf",
+                                         s.range_str().empty() ? "" : " " + s.range_str()));
+    return false;
+  }
   const bool low = s.min_exclusive ? !(v > s.min) : !(v >= s.min);
   const bool high = s.max_exclusive ? !(v < s.max) : !(v <= s.max);
   if (low || high) {

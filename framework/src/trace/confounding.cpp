@@ -122,7 +122,8 @@ std::vector<Confounding> confounded_columns(const SurrogateModel& m, const Trace
   std::vector<std::pair<Candidate, std::string>> columns;
   for (const auto& c : candidates)
     if (c.is_linear()) columns.emplace_back(c, "candidate");
-  for (const auto& [name, values] : d.covariates) {
+  for (const auto& covariate : d.covariates) {
+    const std::string& name = covariate.first;  // not a structured binding: clang 14 cannot capture one
     const bool is_candidate = std::any_of(candidates.begin(), candidates.end(), [&](const Candidate& c) {
       return c.kind == CandidateKind::Covariate && c.column == name;
     });
