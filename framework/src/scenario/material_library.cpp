@@ -32,6 +32,7 @@ void expand_material_library(toml::table& merged, const fs::path& share_dir, con
   auto* materials = merged["materials"].as_table();
   if (!materials) return;
   const fs::path dir = share_dir / "materials";
+  std::vector<std::string> known;  // listed once, when the first `from` is met
   for (auto&& [k, v] : *materials) {
     auto* t = v.as_table();
     if (!t || !t->contains("from")) continue;
@@ -43,7 +44,7 @@ void expand_material_library(toml::table& merged, const fs::path& share_dir, con
       diags.error(where, path, "expected the name of a shipped material (string)");
       continue;
     }
-    const std::vector<std::string> known = library_names(dir);
+    if (known.empty()) known = library_names(dir);
     if (std::find(known.begin(), known.end(), *name) == known.end()) {
       std::vector<std::string> notes;
       if (const std::string m = closest_match(*name, known); !m.empty()) notes.push_back("did you mean \"" + m + "\"?");
