@@ -41,6 +41,10 @@ endfunction()
 foreach(m core io geometry analysis output study trace engine scenario campaign)
   granum_unit_test(${m})
 endforeach()
+# The engine's verification tests drive the shipped contact laws directly (header-only, published by their plugins).
+if(TARGET test_engine)
+  target_link_libraries(test_engine PRIVATE granum_laws_hertz_mindlin granum_laws_rolling granum_laws_linear_coulomb)
+endif()
 # A unity build (CMAKE_UNITY_BUILD=ON, as CI's scripts use) merges a target's files into a few; the trace tests'
 # files each define their own helpers of the same names (trace(), find()) in anonymous namespaces, which then
 # collide: that target is compiled file by file.

@@ -1,4 +1,5 @@
 # granum_add_plugin(<kind> <name> SOURCES <files...> [LINK <targets...>] [ISA_VARIANTS avx2])
+# granum_plugin_laws(<name> HEADERS <files...> [LINK <law targets...>])
 # Builds granum_<kind>_<name>.so as a MODULE with the core's exact ABI-relevant options: hidden visibility (only
 # the `granum_plugin_v1` alias is exported), -Wl,--no-undefined against libgranum (no lazy "symbol lookup error"
 # mid-run), and the core's compile definitions. Works in-tree (target `granum`) and out-of-tree after
@@ -78,4 +79,30 @@ function(granum_add_plugin kind name)
     endif()
     set_property(GLOBAL APPEND PROPERTY GRANUM_PLUGIN_TARGETS ${vtarget})
   endforeach()
+endfunction()
+
+# granum_plugin_laws(<name> HEADERS <files...> [LINK <law targets...>]): publishes a plugin folder's header-only
+# laws as granum/laws/<file> (INTERFACE target granum_laws_<name>), for other plugins' presets and for tests to
+# compose with. The headers stay in the plugin's folder (its author edits them there); the build sees them through
+# symbolic links under <build>/laws/<name>/, one root per library, so that linking a law library exposes its own
+# headers only. Installed with the SDK under include/granum/laws/.
+function(granum_plugin_laws name)
+  cmake_parse_arguments(L "" "" "HEADERS;LINK" ${ARGN})
+  set(root "${CMAKE_BINARY_DIR}/laws/${name}")
+  file(MAKE_DIRECTORY "${root}/granum/laws")
+  set(sources "")
+  foreach(h ${L_HEADERS})
+    get_filename_component(file "${h}" NAME)
+    get_filename_component(source "${h}" ABSOLUTE BASE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+    file(CREATE_LINK "${source}" "${root}/granum/laws/${file}" SYMBOLIC)
+    list(APPEND sources "${source}")
+  endforeach()
+  add_library(granum_laws_${name} INTERFACE)
+  target_include_directories(granum_laws_${name} INTERFACE $<BUILD_INTERFACE:${root}>)
+  if(L_LINK)
+    target_link_libraries(granum_laws_${name} INTERFACE ${L_LINK})
+  endif()
+  if(DEFINED GRANUM_PLUGIN_INSTALL_DIR AND NOT GRANUM_PLUGIN_NO_INSTALL)
+    install(FILES ${sources} DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/granum/laws")
+  endif()
 endfunction()

@@ -1,11 +1,13 @@
 // Hertz–Mindlin (no slip) with rolling resistance, EDEM semantics (docs/physics.md §0–§2): the fused preset
-// `hertz_mindlin` and its slot models for `composite` contacts.
+// `hertz_mindlin` and its normal and tangential slot models for `composite` contacts. The laws are this folder's
+// normal_hertz.hpp and tangential_mindlin.hpp; the rolling laws come from plugins/contact/rolling (which registers
+// their slot models).
 #include <memory>
 
 #include "granum/kernels/batched_contact_model.hpp"
-#include "granum/kernels/normal_hertz.hpp"
-#include "granum/kernels/rolling.hpp"
-#include "granum/kernels/tangential_mindlin.hpp"
+#include "granum/laws/normal_hertz.hpp"
+#include "granum/laws/rolling.hpp"
+#include "granum/laws/tangential_mindlin.hpp"
 #include "granum/plugin.hpp"
 
 namespace {
@@ -60,12 +62,6 @@ void register_all(Registrar& r) {
   r.add_contact_model("tangential/mindlin_no_slip", ContactSlot::tangential, &make_slot<MindlinNoSlip>,
                       "Mindlin no-slip tangential spring S_t = 8 G* sqrt(R* delta), Coulomb cap (LIGGGHTS semantics)",
                       MindlinNoSlip::options());
-  r.add_contact_model("rolling/cdt", ContactSlot::rolling, &make_slot<RollingCdt>,
-                      "Constant directional torque (EDEM standard type A, or LIGGGHTS cdt)", RollingCdt::options());
-  r.add_contact_model("rolling/epsd", ContactSlot::rolling, &make_slot<RollingEpsd>,
-                      "Elastic-plastic spring-dashpot rolling resistance (EDEM type C / LIGGGHTS epsd)",
-                      RollingEpsd::options());
-  r.add_contact_model("rolling/none", ContactSlot::rolling, &make_slot<RollingNone>, "No rolling resistance", {});
 }
 
 }  // namespace

@@ -1,1 +1,2 @@
-granum_add_plugin(contact linear_coulomb SOURCES plugin.cpp)
+granum_plugin_laws(linear_coulomb HEADERS linear_coulomb.hpp)
+granum_add_plugin(contact linear_coulomb SOURCES plugin.cpp LINK granum_laws_linear_coulomb granum_laws_rolling)

@@ -3,8 +3,8 @@
 #include <memory>
 
 #include "granum/kernels/batched_contact_model.hpp"
-#include "granum/kernels/linear.hpp"
-#include "granum/kernels/rolling.hpp"
+#include "granum/laws/linear_coulomb.hpp"
+#include "granum/laws/rolling.hpp"
 #include "granum/plugin.hpp"
 
 namespace {

@@ -10,7 +10,7 @@
 
 #include <memory>
 
-#include "../random/insert_common.hpp"
+#include "granum/plugin_helpers/insert_common.hpp"
 #include "granum/plugin.hpp"
 
 namespace {

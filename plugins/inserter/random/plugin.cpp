@@ -8,7 +8,7 @@
 
 #include <memory>
 
-#include "insert_common.hpp"
+#include "granum/plugin_helpers/insert_common.hpp"
 #include "granum/plugin.hpp"
 
 namespace {

@@ -14,7 +14,7 @@
 #include <utility>
 #include <vector>
 
-#include "drum_common.hpp"
+#include "granum/plugin_helpers/drum_common.hpp"
 #include "granum/core/atomic_file.hpp"
 #include "granum/output/svg_picture.hpp"
 #include "granum/plugin.hpp"

@@ -11,7 +11,7 @@
 #include <cmath>
 #include <memory>
 
-#include "../aor/drum_common.hpp"
+#include "granum/plugin_helpers/drum_common.hpp"
 #include "granum/analysis/regime.hpp"
 #include "granum/core/atomic_file.hpp"
 #include "granum/plugin.hpp"

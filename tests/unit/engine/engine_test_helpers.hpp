@@ -9,9 +9,9 @@
 #include "granum/engine/walls/drum.hpp"
 #include "granum/engine/walls/plane.hpp"
 #include "granum/kernels/batched_contact_model.hpp"
-#include "granum/kernels/normal_hertz.hpp"
-#include "granum/kernels/rolling.hpp"
-#include "granum/kernels/tangential_mindlin.hpp"
+#include "granum/laws/normal_hertz.hpp"
+#include "granum/laws/rolling.hpp"
+#include "granum/laws/tangential_mindlin.hpp"
 
 namespace granum::test {
 

@@ -8,7 +8,7 @@
 
 #include "engine_test_helpers.hpp"
 #include "granum/engine/time_step.hpp"
-#include "granum/kernels/linear.hpp"
+#include "granum/laws/linear_coulomb.hpp"
 #include "granum/kernels/mixing.hpp"
 
 using namespace granum;
