@@ -20,33 +20,52 @@
 
 #include "granum/core/malloc_policy.hpp"
 #include "granum/engine/build_isa.hpp"
-#include "granum/engine/integrators.hpp"
 #include "granum/engine/simulation.hpp"
-#include "granum/engine/walls/drum.hpp"
 #include "granum/registry.hpp"
 #include "granum/registry/plugin_loader.hpp"
 #include "granum/scenario/validate.hpp"
 
 namespace granum::bench {
 
-// The contact law as a scenario gets it: the hertz_mindlin plugin (rolling = cdt, its defaults otherwise) from the
-// build tree, through the loader, so its AVX2 build is timed where the CPU has AVX2 (GRANUM_ISA=baseline for the
-// other; registry/plugin_isa.hpp). The library stays loaded for the process; the Owned model keeps it referenced.
-inline std::string contact_law_origin;  // the library file hertz_mindlin_cdt() loaded
-
-inline Owned<ContactModel> hertz_mindlin_cdt() {
+// A contact law, wall or integrator as a scenario gets it: from its plugin in the build tree, through the loader, so
+// the AVX2 build is timed where the CPU has AVX2 (GRANUM_ISA=baseline for the other; registry/plugin_isa.hpp). The
+// library stays loaded for the process; the Owned object keeps it referenced. `origin`: the library file loaded.
+template <class T>
+Owned<T> from_plugin(Kind kind, const std::string& type, const toml::table& table, const BuildContext& ctx = {},
+                     std::string* origin = nullptr) {
   Registry registry;
   PluginLoader loader(registry);
   loader.add_search_dir(GRANUM_BUILD_PLUGIN_DIR);
-  if (!loader.ensure(Kind::contact_model, "hertz_mindlin"))
-    throw PluginError("no hertz_mindlin plugin in " GRANUM_BUILD_PLUGIN_DIR " (build the plugins first)");
-  const RegistryEntry* e = registry.find(Kind::contact_model, "hertz_mindlin");
+  if (!loader.ensure(kind, type))
+    throw PluginError("no " + type + " plugin in " GRANUM_BUILD_PLUGIN_DIR " (build the plugins first)");
+  const RegistryEntry* e = registry.find(kind, type);
   Diagnostics diags;
-  const ParamTable params = validate_table(toml::table{{"rolling", "cdt"}}, e->params, "contact", diags, nullptr);
+  const ParamTable params = validate_table(table, e->params, type, diags, nullptr);
   diags.throw_if_any();
-  contact_law_origin = e->origin;
-  std::fprintf(stderr, "contact law: %s\n", e->origin.c_str());
-  return registry.make<ContactModel>(Kind::contact_model, "hertz_mindlin", params, BuildContext{});
+  if (origin) *origin = e->origin;
+  return registry.make<T>(kind, type, params, ctx);
+}
+
+inline std::string contact_law_origin;  // the library file hertz_mindlin_cdt() loaded
+
+// The hertz_mindlin plugin with rolling = cdt, its defaults otherwise.
+inline Owned<ContactModel> hertz_mindlin_cdt() {
+  auto law = from_plugin<ContactModel>(Kind::contact_model, "hertz_mindlin", toml::table{{"rolling", "cdt"}}, {},
+                                       &contact_law_origin);
+  std::fprintf(stderr, "contact law: %s\n", contact_law_origin.c_str());
+  return law;
+}
+
+// wall/drum of the given size about +y through `center`, every part of material `material`.
+inline Owned<Wall> drum_wall(Real diameter, Real length, const Vec3& center, Real rpm, const MaterialTable& materials,
+                             const std::string& material) {
+  BuildContext ctx;
+  ctx.materials = &materials;
+  return from_plugin<Wall>(Kind::wall, "drum",
+                           toml::table{{"inner_diameter", diameter}, {"inner_length", length},
+                                       {"center", toml::array{center.x(), center.y(), center.z()}},
+                                       {"plate_angle_deg", 90.0}, {"rpm", rpm}, {"shell_material", material}},
+                           ctx);
 }
 
 // Which builds ran (engine/build_isa.hpp, registry/plugin_isa.hpp), as JSON fields for a benchmark's line.
@@ -126,14 +145,9 @@ inline SimulationSetup drum_setup(const DrumSpec& d, std::vector<ShapeLibraryEnt
   s.interactions.set(0, 0, "rolling_friction", 0.3);
   s.shapes = std::move(shapes);
   s.contact = hertz_mindlin_cdt();
-  DrumConfig dc;
-  dc.inner_diameter = d.diameter;
-  dc.inner_length = d.length;
-  dc.center = Vec3(0, -0.5 * d.length, 0);  // axis +y through the origin, as the LIGGGHTS deck
-  dc.plate_angle_deg = 90;
-  dc.rpm = d.rpm;
-  s.walls.push_back(own<Wall>(std::make_unique<DrumWall>(dc)));
-  s.integrator = own<Integrator>(std::make_unique<VelocityVerletIntegrator>());
+  // axis +y through the origin, as the LIGGGHTS deck
+  s.walls.push_back(drum_wall(d.diameter, d.length, Vec3(0, -0.5 * d.length, 0), d.rpm, s.materials, m.name));
+  s.integrator = from_plugin<Integrator>(Kind::integrator, "velocity_verlet", toml::table{});
   s.dt = d.dt;
   s.gravity = Vec3(0, 0, -9.81);
   s.threads = d.threads;

@@ -92,10 +92,12 @@ void BM_DrumWall(benchmark::State& state) {
     sp.body.push_back(static_cast<Index>(sp.body.size()));
     sp.material.push_back(0);
   }
-  DrumConfig dc;
-  dc.center = Vec3(0, -0.025, 0);
-  dc.rpm = 5;
-  DrumWall w(dc);
+  MaterialTable materials;
+  Material glass;
+  glass.name = "glass";
+  materials.add(glass);
+  const Owned<Wall> drum = drum_wall(0.15, 0.05, Vec3(0, -0.025, 0), 5, materials, "glass");
+  Wall& w = *drum;
   w.set_time(1);
   std::vector<WallCandidate> cand;
   w.find_candidates(sp, 0.7e-3, cand);
@@ -141,9 +143,9 @@ void BM_ClumpEuler(benchmark::State& state) {
     b.force.push_back(m * Vec3(u(rng), u(rng), u(rng)));
     b.torque.push_back(1e-9 * Vec3(u(rng), u(rng), u(rng)));
   }
-  const EulerIntegrator euler;
+  const Owned<Integrator> euler = from_plugin<Integrator>(Kind::integrator, "euler", toml::table{});
   for (auto _ : state) {
-    euler.post_force(b, dt, 0, n);
+    euler->post_force(b, dt, 0, n);
     benchmark::DoNotOptimize(b.q.data());
   }
   state.counters["bodies/s"] = benchmark::Counter(static_cast<double>(state.iterations() * n), benchmark::Counter::kIsRate);

@@ -9,8 +9,13 @@ install(TARGETS granum EXPORT GranumTargets
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS granum_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 set_target_properties(granum_cli PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
-install(DIRECTORY framework/include/granum DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-        FILES_MATCHING PATTERN "*.hpp")
+include(framework/sdk_headers.cmake)  # GRANUM_SDK_HEADERS
+# The SDK headers only (framework/sdk_headers.cmake); the plugins' published laws, walls and integrators are
+# installed by granum_plugin_library().
+foreach(h ${GRANUM_SDK_HEADERS})
+  get_filename_component(dir "${h}" DIRECTORY)
+  install(FILES "framework/include/${h}" DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/${dir}")
+endforeach()
 install(FILES "${CMAKE_BINARY_DIR}/framework/include/granum/version.hpp"
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/granum)
 install(FILES share/cmake/GranumPlugin.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Granum)

@@ -8,6 +8,25 @@ if(NOT git_rc EQUAL 0 OR GRANUM_GIT_COMMIT STREQUAL "")
 endif()
 configure_file(include/granum/version.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/include/granum/version.hpp" @ONLY)
 
+# The plugin SDK (sdk_headers.cmake): an include root of links to those headers alone, remade at each configure so
+# that a header taken off the list is gone from it.
+include(sdk_headers.cmake)
+set(GRANUM_SDK_INCLUDE_DIR "${CMAKE_BINARY_DIR}/sdk/include")
+file(REMOVE_RECURSE "${GRANUM_SDK_INCLUDE_DIR}")
+foreach(h ${GRANUM_SDK_HEADERS} granum/version.hpp)
+  set(source "${GRANUM_INCLUDE_DIR}/${h}")
+  if(h STREQUAL "granum/version.hpp")
+    set(source "${CMAKE_CURRENT_BINARY_DIR}/include/${h}")
+  endif()
+  get_filename_component(dir "${GRANUM_SDK_INCLUDE_DIR}/${h}" DIRECTORY)
+  file(MAKE_DIRECTORY "${dir}")
+  file(CREATE_LINK "${source}" "${GRANUM_SDK_INCLUDE_DIR}/${h}" SYMBOLIC)
+endforeach()
+add_library(granum_sdk_headers INTERFACE)
+target_include_directories(granum_sdk_headers INTERFACE "${GRANUM_SDK_INCLUDE_DIR}")
+target_link_libraries(granum_sdk_headers INTERFACE Eigen3::Eigen fmt::fmt spdlog::spdlog tomlplusplus::tomlplusplus
+                                                   Boost::boost)
+
 function(granum_module name)
   cmake_parse_arguments(M "" "" "DEPENDS" ${ARGN})
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.cpp")
@@ -55,10 +74,10 @@ foreach(m ${modules})
 endforeach()
 add_library(granum SHARED ${module_objects})
 add_dependencies(granum ${modules})
-add_library(granum::framework ALIAS granum)
+add_library(granum::sdk ALIAS granum)
+# What links libgranum sees the SDK alone (plugins); the CLI, tests and benchmarks link granum_internal.
 target_include_directories(granum PUBLIC
-  $<BUILD_INTERFACE:${GRANUM_INCLUDE_DIR}>
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+  $<BUILD_INTERFACE:${GRANUM_SDK_INCLUDE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(granum PUBLIC Eigen3::Eigen fmt::fmt spdlog::spdlog tomlplusplus::tomlplusplus Boost::boost
                                     ${CMAKE_DL_LIBS}
@@ -117,11 +136,26 @@ if(GRANUM_ISA_VARIANTS)
   install(TARGETS granum_isa_avx2 LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/glibc-hwcaps/x86-64-v3)
 endif()
 
+add_library(granum_internal INTERFACE)
+target_link_libraries(granum_internal INTERFACE granum)
+target_include_directories(granum_internal INTERFACE "${GRANUM_INCLUDE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/include")
+
+# Every SDK header compiled with the SDK root alone: one that includes a header off the list breaks the build.
+set(sdk_closed "${CMAKE_CURRENT_BINARY_DIR}/sdk_closed.cpp")
+set(sdk_includes "// generated from sdk_headers.cmake\n")
+foreach(h ${GRANUM_SDK_HEADERS})
+  string(APPEND sdk_includes "#include \"${h}\"\n")
+endforeach()
+file(CONFIGURE OUTPUT "${sdk_closed}" CONTENT "${sdk_includes}")
+add_library(granum_sdk_closed OBJECT "${sdk_closed}")
+target_link_libraries(granum_sdk_closed PRIVATE granum_sdk_headers granum_warnings)
+set_target_properties(granum_sdk_closed PROPERTIES UNITY_BUILD OFF)
+
 file(GLOB cli_sources CONFIGURE_DEPENDS app/*.cpp)
 add_executable(granum_cli ${cli_sources})
 set_target_properties(granum_cli PROPERTIES OUTPUT_NAME granum RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
                       INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
-target_link_libraries(granum_cli PRIVATE granum nlohmann_json::nlohmann_json granum_warnings)
+target_link_libraries(granum_cli PRIVATE granum_internal nlohmann_json::nlohmann_json granum_warnings)
 target_compile_definitions(granum_cli PRIVATE
   GRANUM_BUILD_PLUGIN_DIR="${GRANUM_BUILD_PLUGIN_DIR}"
   GRANUM_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${GRANUM_PLUGIN_INSTALL_DIR}"

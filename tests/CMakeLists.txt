@@ -25,7 +25,9 @@ function(granum_unit_test module)
     return()
   endif()
   add_executable(test_${module} ${srcs} $<TARGET_OBJECTS:granum_catch_main>)
-  target_link_libraries(test_${module} PRIVATE granum_${module} Catch2::Catch2 granum_warnings ${ARGN})
+  # extra libraries first: the plugins' static libraries (granum_plugin_library) take their core symbols from the
+  # module's static libraries, which must come after them on the link line
+  target_link_libraries(test_${module} PRIVATE ${ARGN} granum_${module} Catch2::Catch2 granum_warnings)
   target_include_directories(test_${module} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")  # the shared test headers (reduced_size.hpp, ...)
   target_compile_definitions(test_${module} PRIVATE
     GRANUM_TEST_DATA_DIR="${GRANUM_TEST_DATA_DIR}"
@@ -38,13 +40,13 @@ function(granum_unit_test module)
                        PROPERTIES LABELS "unit;${module}")
 endfunction()
 
-foreach(m core io geometry analysis output study trace engine scenario campaign)
+foreach(m core io geometry analysis output study trace scenario campaign)
   granum_unit_test(${m})
 endforeach()
-# The engine's verification tests drive the shipped contact laws directly (header-only, published by their plugins).
-if(TARGET test_engine)
-  target_link_libraries(test_engine PRIVATE granum_laws_hertz_mindlin granum_laws_rolling granum_laws_linear_coulomb)
-endif()
+# The engine's verification tests drive the shipped contact laws, walls and integrators in-process (published by
+# their plugins: granum_plugin_library()).
+granum_unit_test(engine granum_laws_hertz_mindlin granum_laws_rolling granum_laws_linear_coulomb granum_walls_drum
+                 granum_walls_plane granum_walls_stl granum_integrators_euler granum_integrators_velocity_verlet)
 # A unity build (CMAKE_UNITY_BUILD=ON, as CI's scripts use) merges a target's files into a few; the trace tests'
 # files each define their own helpers of the same names (trace(), find()) in anonymous namespaces, which then
 # collide: that target is compiled file by file.

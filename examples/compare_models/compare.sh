@@ -8,6 +8,9 @@
 # and the wall time side by side; writes OUT/runs.csv, then (summarise.py) OUT/summary.{md,csv} and OUT/compare.svg
 # (bar charts with value axes; AOR with its 95 % interval over the seeds).
 #   examples/compare_models/compare.sh [path/to/granum] [OUT_DIR]        (SEEDS="20240501 1 2" by default)
+# A law of one's own joins the table (and is compared with hertz_cdt) with
+#   EXTRA_MODEL=name EXTRA_SET="--set contact.type=... ..." compare.sh ...   (MODELS="hertz_cdt name" runs a subset)
+# (docs/writing-a-plugin.md).
 # About 4 models x 3 seeds x 10-15 s = 2-3 min on one core.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -24,6 +27,11 @@ declare -A overrides=(
   [linear_epsd]="--set contact.type=linear_coulomb --set contact.collision_time=5e-4 --set contact.rolling=epsd"
 )
 models="hertz_cdt hertz_epsd linear_cdt linear_epsd"
+if [ -n "${EXTRA_MODEL:-}" ]; then
+  overrides[$EXTRA_MODEL]="${EXTRA_SET:?EXTRA_SET: the --set options of $EXTRA_MODEL}"
+  models="$models $EXTRA_MODEL"
+fi
+models="${MODELS:-$models}"
 for m in $models; do
   for s in $seeds; do
     # The coordination number is averaged over the rotating bed (from 1 s, when the first AOR picture is taken),

@@ -104,10 +104,12 @@ def write_tables(out, summ, seeds):
                   f"{x['wall']:.1f} | {x['steps']} |")
     by = {x["model"]: x for x in summ if x["n"]}
     md += ["", "| change | AOR difference (deg) | 95 % interval (Welch) |", "|---|---|---|"]
-    for a, b in CONTRASTS:
+    # a model of one's own (compare.sh EXTRA_MODEL) is compared with the paper's model
+    extra = [("hertz_cdt", m) for m in by if m not in LABEL]
+    for a, b in CONTRASTS + extra:
         if a in by and b in by and by[a]["n"] > 1 and by[b]["n"] > 1:
             d, h, _ = welch(by[a]["aor_values"], by[b]["aor_values"])
-            md.append(f"| {LABEL[a]} → {LABEL[b]} | {d:+.2f} | {d - h:+.2f} to {d + h:+.2f} |")
+            md.append(f"| {LABEL.get(a, a)} → {LABEL.get(b, b)} | {d:+.2f} | {d - h:+.2f} to {d + h:+.2f} |")
     with open(os.path.join(out, "summary.md"), "w") as f:
         f.write("\n".join(md) + "\n")
     return md

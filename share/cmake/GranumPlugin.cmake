@@ -1,5 +1,5 @@
 # granum_add_plugin(<kind> <name> SOURCES <files...> [LINK <targets...>] [ISA_VARIANTS avx2])
-# granum_plugin_laws(<name> HEADERS <files...> [LINK <law targets...>])
+# granum_plugin_library(<area> <name> HEADERS <files...> [SOURCES <files...>] [LINK <targets...>])
 # Builds granum_<kind>_<name>.so as a MODULE with the core's exact ABI-relevant options: hidden visibility (only
 # the `granum_plugin_v1` alias is exported), -Wl,--no-undefined against libgranum (no lazy "symbol lookup error"
 # mid-run), and the core's compile definitions. Works in-tree (target `granum`) and out-of-tree after
@@ -81,28 +81,50 @@ function(granum_add_plugin kind name)
   endforeach()
 endfunction()
 
-# granum_plugin_laws(<name> HEADERS <files...> [LINK <law targets...>]): publishes a plugin folder's header-only
-# laws as granum/laws/<file> (INTERFACE target granum_laws_<name>), for other plugins' presets and for tests to
-# compose with. The headers stay in the plugin's folder (its author edits them there); the build sees them through
-# symbolic links under <build>/laws/<name>/, one root per library, so that linking a law library exposes its own
-# headers only. Installed with the SDK under include/granum/laws/.
-function(granum_plugin_laws name)
-  cmake_parse_arguments(L "" "" "HEADERS;LINK" ${ARGN})
-  set(root "${CMAKE_BINARY_DIR}/laws/${name}")
-  file(MAKE_DIRECTORY "${root}/granum/laws")
-  set(sources "")
+# granum_plugin_library(<area> <name> HEADERS <files...> [SOURCES <files...>] [LINK <targets...>]): publishes a
+# plugin folder's classes or laws as granum/<area>/<file> (area: laws, walls, integrators), for other plugins'
+# presets to compose with and for tests and benchmarks to build in-process. The files stay in the plugin's folder
+# (its author edits them there); the build sees the headers through symbolic links under <build>/plugin_api/<name>/,
+# one root per library, so that linking one exposes its own headers only. Targets:
+#   granum_<area>_<name>_headers  INTERFACE: the include root (what the plugin module itself links; it compiles
+#                                 the SOURCES in its own list, so its ISA variants get them too);
+#   granum_<area>_<name>          INTERFACE (headers only) or, with SOURCES, a STATIC library of them for tests.
+# Headers are installed with the SDK under include/granum/<area>/.
+function(granum_plugin_library area name)
+  cmake_parse_arguments(L "" "" "HEADERS;SOURCES;LINK" ${ARGN})
+  set(root "${CMAKE_BINARY_DIR}/plugin_api/${name}")
+  file(MAKE_DIRECTORY "${root}/granum/${area}")
+  set(headers "")
   foreach(h ${L_HEADERS})
     get_filename_component(file "${h}" NAME)
     get_filename_component(source "${h}" ABSOLUTE BASE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
-    file(CREATE_LINK "${source}" "${root}/granum/laws/${file}" SYMBOLIC)
-    list(APPEND sources "${source}")
+    file(CREATE_LINK "${source}" "${root}/granum/${area}/${file}" SYMBOLIC)
+    list(APPEND headers "${source}")
   endforeach()
-  add_library(granum_laws_${name} INTERFACE)
-  target_include_directories(granum_laws_${name} INTERFACE $<BUILD_INTERFACE:${root}>)
+  set(target granum_${area}_${name})
+  add_library(${target}_headers INTERFACE)
+  target_include_directories(${target}_headers INTERFACE $<BUILD_INTERFACE:${root}>)
   if(L_LINK)
-    target_link_libraries(granum_laws_${name} INTERFACE ${L_LINK})
+    target_link_libraries(${target}_headers INTERFACE ${L_LINK})
+  endif()
+  if(L_SOURCES)
+    add_library(${target} STATIC ${L_SOURCES})
+    # The SDK's headers only: the symbols come from whatever the consumer links (libgranum or the static modules a
+    # unit test links), so a test never gets two copies of the core.
+    if(TARGET granum_sdk_headers)
+      target_link_libraries(${target} PUBLIC granum_sdk_headers ${target}_headers)
+    else()
+      target_link_libraries(${target} PUBLIC Granum::granum ${target}_headers)
+    endif()
+    if(TARGET granum_warnings)
+      target_link_libraries(${target} PRIVATE granum_warnings)
+    endif()
+    set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON EXCLUDE_FROM_ALL ON)
+  else()
+    add_library(${target} INTERFACE)
+    target_link_libraries(${target} INTERFACE ${target}_headers)
   endif()
   if(DEFINED GRANUM_PLUGIN_INSTALL_DIR AND NOT GRANUM_PLUGIN_NO_INSTALL)
-    install(FILES ${sources} DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/granum/laws")
+    install(FILES ${headers} DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/granum/${area}")
   endif()
 endfunction()

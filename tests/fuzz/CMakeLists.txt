@@ -25,7 +25,7 @@ target_link_options(fuzz_csv PRIVATE ${fuzz_link})
 # Scenario loader: libgranum.so and the real plugins, loaded from this build's plugin folder.
 add_executable(fuzz_scenario ${fuzz_dir}/fuzz_scenario.cpp)
 set_target_properties(fuzz_scenario PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/fuzz")
-target_link_libraries(fuzz_scenario PRIVATE granum)
+target_link_libraries(fuzz_scenario PRIVATE granum_internal)
 target_link_options(fuzz_scenario PRIVATE ${fuzz_link})
 target_compile_definitions(fuzz_scenario PRIVATE GRANUM_FUZZ_PLUGIN_DIR="${GRANUM_BUILD_PLUGIN_DIR}"
                                                  GRANUM_FUZZ_SHARE_DIR="${CMAKE_SOURCE_DIR}/share")

@@ -5,8 +5,9 @@ file(GLOB srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 add_executable(test_integration ${srcs} $<TARGET_OBJECTS:granum_catch_main>)
 # file by file also in a unity build: its files define same-named helpers (Cli, Outcome, ...) in anonymous namespaces
 set_target_properties(test_integration PROPERTIES UNITY_BUILD OFF)
-target_link_libraries(test_integration PRIVATE granum Catch2::Catch2 nlohmann_json::nlohmann_json granum_warnings
-                      granum_laws_hertz_mindlin granum_laws_rolling)  # test_plugin_isa builds the laws in-process
+target_link_libraries(test_integration PRIVATE granum_internal Catch2::Catch2 nlohmann_json::nlohmann_json granum_warnings
+                      granum_laws_hertz_mindlin granum_laws_rolling granum_walls_drum granum_walls_plane
+                      granum_integrators_euler granum_integrators_velocity_verlet)  # test_plugin_isa: in-process
 target_include_directories(test_integration PRIVATE "${CMAKE_SOURCE_DIR}/tests")  # the shared test headers
 get_property(plugin_targets GLOBAL PROPERTY GRANUM_PLUGIN_TARGETS)
 add_dependencies(test_integration granum_cli granum_test_good granum_test_bad_abi granum_test_no_entry

@@ -1,4 +1,4 @@
-#include "granum/engine/motion.hpp"
+#include "granum/api/motion.hpp"
 
 #include <Eigen/Geometry>
 

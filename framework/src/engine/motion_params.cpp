@@ -2,7 +2,7 @@
 // does not pull in the parameter machinery).
 #include <cmath>
 
-#include "granum/engine/motion.hpp"
+#include "granum/api/motion.hpp"
 
 namespace granum {
 

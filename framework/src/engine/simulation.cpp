@@ -21,7 +21,7 @@
 #endif
 
 #include "granum/diagnostics.hpp"
-#include "granum/engine/integrators.hpp"
+#include "granum/kernels/rigid_rotation.hpp"
 #include "granum/engine/time_step.hpp"
 #include "granum/geometry/mass_properties.hpp"
 #include "granum/kernels/mixing.hpp"
@@ -976,7 +976,8 @@ Simulation::Simulation(SimulationSetup setup) : p_(std::make_unique<Impl>()) {
   m.s = std::move(setup);
   SimulationSetup& s = m.s;
   if (!s.contact) throw ConfigError(SourceLocation{}, "contact", "no contact model");
-  if (!s.integrator) s.integrator = own<Integrator>(std::make_unique<VelocityVerletIntegrator>());
+  // The integrators are plugins (plugins/integrator/*); a scenario always names one (default euler).
+  if (!s.integrator) throw ConfigError(SourceLocation{}, "integrator", "no integrator");
   m.second_order = s.integrator->order() >= 2;
   if (s.interactions.n_materials() != s.materials.size()) {
     // a default-constructed table: every pair takes the schema defaults

@@ -1,2 +1,2 @@
-granum_plugin_laws(linear_coulomb HEADERS linear_coulomb.hpp)
+granum_plugin_library(laws linear_coulomb HEADERS linear_coulomb.hpp)
 granum_add_plugin(contact linear_coulomb SOURCES plugin.cpp LINK granum_laws_linear_coulomb granum_laws_rolling)

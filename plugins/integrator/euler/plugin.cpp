@@ -1,7 +1,7 @@
 // integrator/euler: EDEM's first-order (semi-implicit) Euler; rotation by angular momentum + quaternions.
 #include <memory>
 
-#include "granum/engine/integrators.hpp"
+#include "granum/integrators/euler_integrator.hpp"
 #include "granum/plugin.hpp"
 
 namespace {

@@ -1,7 +1,7 @@
 // integrator/velocity_verlet: second-order kick-drift-kick; rotation by angular momentum + quaternions.
 #include <memory>
 
-#include "granum/engine/integrators.hpp"
+#include "granum/integrators/velocity_verlet_integrator.hpp"
 #include "granum/plugin.hpp"
 
 namespace {

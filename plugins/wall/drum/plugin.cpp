@@ -1,7 +1,7 @@
-// wall/drum: the analytic rotating drum (granum/engine/walls/drum.hpp documents the frame and the contacts).
+// wall/drum: the analytic rotating drum (granum/walls/drum_wall.hpp documents the frame and the contacts).
 #include <memory>
 
-#include "granum/engine/walls/drum.hpp"
+#include "granum/walls/drum_wall.hpp"
 #include "granum/plugin.hpp"
 
 namespace {

@@ -1,8 +1,8 @@
 // wall/plane: infinite or finite (rectangle) plane with optional rigid motion.
 #include <memory>
 
-#include "granum/engine/motion.hpp"
-#include "granum/engine/walls/plane.hpp"
+#include "granum/api/motion.hpp"
+#include "granum/walls/plane_wall.hpp"
 #include "granum/plugin.hpp"
 
 namespace {

@@ -1,8 +1,8 @@
 // wall/stl: triangle-mesh wall from an STL file (ASCII or binary) with optional rigid motion.
 #include <memory>
 
-#include "granum/engine/motion.hpp"
-#include "granum/engine/walls/stl.hpp"
+#include "granum/api/motion.hpp"
+#include "granum/walls/stl_wall.hpp"
 #include "granum/plugin.hpp"
 
 namespace {

@@ -4,10 +4,12 @@
 #include <string>
 #include <vector>
 
-#include "granum/engine/integrators.hpp"
+#include "granum/integrators/euler_integrator.hpp"
+#include "granum/integrators/velocity_verlet_integrator.hpp"
+#include "granum/kernels/rigid_rotation.hpp"
 #include "granum/engine/simulation.hpp"
-#include "granum/engine/walls/drum.hpp"
-#include "granum/engine/walls/plane.hpp"
+#include "granum/walls/drum_wall.hpp"
+#include "granum/walls/plane_wall.hpp"
 #include "granum/kernels/batched_contact_model.hpp"
 #include "granum/laws/normal_hertz.hpp"
 #include "granum/laws/rolling.hpp"

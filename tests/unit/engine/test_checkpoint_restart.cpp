@@ -59,6 +59,7 @@ std::unique_ptr<Simulation> make_sim(int threads, Real duration, std::function<v
   s.shapes = {sphere_class(r, mp), clump_class({Vec3(-r, 0, 0), Vec3::Zero(), Vec3(r, 0, 0)}, {0.8 * r, r, 0.8 * r}, mp)};
   s.shapes.resize(static_cast<std::size_t>(n_shapes), s.shapes.back());
   s.contact = model(HMCdt{});
+  s.integrator = verlet();
   s.dt_rayleigh_fraction = 0.3;
   s.threads = threads;
   s.contact_chunk = 64;  // several chunks, so two threads really share the work

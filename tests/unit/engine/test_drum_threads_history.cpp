@@ -8,7 +8,7 @@
 
 #include "engine_test_helpers.hpp"
 #include "granum/engine/composite_contact_model.hpp"
-#include "granum/engine/walls/stl.hpp"
+#include "granum/walls/stl_wall.hpp"
 
 using namespace granum;
 using namespace granum::test;
@@ -31,6 +31,7 @@ struct DrumCase {
 
 std::unique_ptr<Simulation> drum_sim(const DrumCase& c) {
   SimulationSetup s;
+  s.integrator = verlet();  // the default until a test picks another
   const Index mp = s.materials.add(material("p", 1e6, 0.3, 1000));
   const Index mw = s.materials.add(material("steel", 7e10, 0.3, 7800));
   s.interactions = InteractionTable(2);
@@ -281,6 +282,7 @@ TEST_CASE("a contact keeps its history and orientation when a renumbering swaps 
   // instead drops that contact's history at the swap and fails here.
   const auto run = [](int reorder_every, bool& swapped_in_contact) {
     SimulationSetup s;
+    s.integrator = verlet();  // the default until a test picks another
     const Index mp = s.materials.add(material("p", 1e6, 0.3, 1000));
     s.interactions = InteractionTable(1);
     set_pair(s.interactions, 0, 0, 0.5, 0.8, 0.05);
@@ -330,6 +332,7 @@ TEST_CASE("contact history is dropped when the contact opens", "[engine][verific
   // A sphere bouncing obliquely on a plane (e = 0.9, mu = 0.5): at the first touching step of the second impact the
   // tangential spring holds only that step's increment |v_t| dt, not the spring left from the first impact.
   SimulationSetup s;
+  s.integrator = verlet();  // the default until a test picks another
   const Index mp = s.materials.add(material("p", 1e7, 0.3, 1000));
   s.interactions = InteractionTable(1);
   set_pair(s.interactions, 0, 0, 0.9, 0.5);
@@ -450,6 +453,7 @@ TEST_CASE("STL wall: one contact at shared edges and vertices, same force as a p
 TEST_CASE("composite of slot models equals the fused preset", "[engine]") {
   auto run = [](bool composite) {
     SimulationSetup s;
+    s.integrator = verlet();  // the default until a test picks another
     const Index mp = s.materials.add(material("p", 1e7, 0.3, 1000));
     s.interactions = InteractionTable(1);
     set_pair(s.interactions, 0, 0, 0.5, 0.4, 0.2);
@@ -486,12 +490,14 @@ TEST_CASE("composite of slot models equals the fused preset", "[engine]") {
 
 TEST_CASE("time step above the Rayleigh time is refused", "[engine]") {
   SimulationSetup s;
+  s.integrator = verlet();  // the default until a test picks another
   s.materials.add(material("p", 1.13e7, 0.22, 1370));
   s.shapes = {sphere_class(0.575e-3, 0)};
   s.contact = model(HMNone{});
   s.dt = 1e-4;
   CHECK_THROWS_AS(Simulation(std::move(s)), ConfigError);
   SimulationSetup s2;
+  s2.integrator = verlet();
   s2.materials.add(material("p", 1.13e7, 0.22, 1370));
   s2.shapes = {sphere_class(0.575e-3, 0)};
   s2.contact = model(HMNone{});

@@ -21,6 +21,7 @@ using Linear = kernels::Compose<kernels::LinearSpringDashpot, kernels::LinearCou
 template <class Law>
 void check_conservation(Law law, const char* name) {
   SimulationSetup s;
+  s.integrator = verlet();  // the default until a test picks another
   const Index mp = s.materials.add(material("p", 1e7, 0.3, 1000));
   s.interactions = InteractionTable(1);
   set_pair(s.interactions, 0, 0, 1.0, 0.0);

@@ -15,6 +15,7 @@ TEST_CASE("energy is conserved with e = 1, mu = 0 and velocity Verlet", "[engine
   // the error at O((dt/t_c)^2) per collision without drift (docs/physics.md §5.3). Criterion: |E - E0|/E0 < 1e-4 over
   // 1e5 steps, measured at contact-free instants, with at least 50 collisions.
   SimulationSetup s;
+  s.integrator = verlet();  // the default until a test picks another
   const Index mp = s.materials.add(material("p", 1e7, 0.3, 1000));
   s.interactions = InteractionTable(1);
   set_pair(s.interactions, 0, 0, 1.0, 0.0);
@@ -68,6 +69,7 @@ struct Oblique {
 Oblique engine_oblique(Real theta_deg, Real steps = 2000) {
   const Real R = 2.5e-3, E = 380e9, nu = 0.23, rho = 4000, mu = 0.092, e = 0.98, v = 3.9;
   SimulationSetup s;
+  s.integrator = verlet();  // the default until a test picks another
   const Real G = shear_from_E(E, nu);
   const Index mp = s.materials.add(material("p", G, nu, rho));
   const Index mw = s.materials.add(material("w", G * 1e6, nu, rho));

@@ -24,6 +24,7 @@ template <class Law>
 Incline incline(Real tan_theta, bool clump, Law law, Real mu_s, Real mu_r, Real t1 = 0.1, Real t2 = 0.3) {
   const Real R = 2e-3;
   SimulationSetup s;
+  s.integrator = verlet();  // the default until a test picks another
   const Index mp = s.materials.add(material("p", 5e6, 0.25, 1500));
   const Index mw = s.materials.add(material("w", 7e10, 0.3, 7800));
   s.interactions = InteractionTable(2);
@@ -108,6 +109,7 @@ TEST_CASE("rolling deceleration on a flat plane: a = -(5/7) mu_r g", "[engine][v
   // EDEM default: |contact point - COM| = R - delta/2). Criterion: velocity at 0.1 s within 2 %, then at rest.
   const Real R = 2e-3, mur = 0.36;
   SimulationSetup s;
+  s.integrator = verlet();  // the default until a test picks another
   const Index mp = s.materials.add(material("p", 5e6, 0.25, 1500));
   s.interactions = InteractionTable(1);
   set_pair(s.interactions, 0, 0, 0.3, 0.5, mur);
@@ -134,6 +136,7 @@ TEST_CASE("clump of two overlapping equal spheres: union mass and axial inertia"
   // axial inertia by exact integration of discs, I = rho pi/2 int a(z)^4 dz. Criterion: 1 % (test 5).
   const Real r = 1e-3, d = 1.2e-3, rho = 1000;
   SimulationSetup s;
+  s.integrator = verlet();  // the default until a test picks another
   s.materials.add(material("p", 1e7, 0.3, rho));
   s.shapes = {clump_class({Vec3(-0.5 * d, 0, 0), Vec3(0.5 * d, 0, 0)}, {r, r}, 0)};
   s.contact = model(HMNone{});
@@ -161,6 +164,7 @@ TEST_CASE("free rotation of an asymmetric clump conserves energy and angular mom
   // Reference: torque-free rigid body: L (world) constant, E = 1/2 L.omega constant, omega precesses (Euler's
   // equations). Criterion: L to 1e-12, E to 1e-6 relative over 0.2 s with omega changing direction.
   SimulationSetup s;
+  s.integrator = verlet();  // the default until a test picks another
   s.materials.add(material("p", 1e5, 0.3, 1000));
   s.shapes = {clump_class({Vec3(0, 0, 0), Vec3(2e-3, 0, 0), Vec3(0, 1.5e-3, 0), Vec3(0, 0, 1.2e-3)},
                           {1e-3, 0.8e-3, 0.6e-3, 0.5e-3}, 0)};

@@ -24,6 +24,7 @@ struct Impact {
 Impact impact(Real R, Real E, Real nu, Real rho, Real v, Real e, bool clamp, bool wall, Real steps = 2000,
               bool use_euler = false) {
   SimulationSetup s;
+  s.integrator = verlet();  // the default until a test picks another
   const Real G = shear_from_E(E, nu);
   const Index mp = s.materials.add(material("p", G, nu, rho));
   const Index mw = s.materials.add(material("wall", G * 1e6, nu, rho));

@@ -9,7 +9,9 @@
 #include <cstring>
 #include <random>
 
-#include "granum/engine/integrators.hpp"
+#include "granum/integrators/euler_integrator.hpp"
+#include "granum/integrators/velocity_verlet_integrator.hpp"
+#include "granum/kernels/rigid_rotation.hpp"
 
 using namespace granum;
 

@@ -7,7 +7,7 @@
 #include <random>
 
 #include "engine_test_helpers.hpp"
-#include "granum/engine/walls/stl.hpp"
+#include "granum/walls/stl_wall.hpp"
 
 using namespace granum;
 using namespace granum::test;
@@ -109,6 +109,7 @@ TEST_CASE("is_free places particles only inside a closed STL drum", "[engine][st
   set_pair(s.interactions, 0, 0, 0.5, 0.3);
   s.shapes = {sphere_class(2e-3, mp)};
   s.contact = model(HMNone{});
+  s.integrator = verlet();
   s.dt_rayleigh_fraction = 0.3;
   s.walls.push_back(own<Wall>(std::make_unique<StlWall>(drum_mesh(0.05, 0.02, 64), mp)));
   Simulation sim(std::move(s));

@@ -1,5 +1,5 @@
 // Plane wall, infinite or a finite rectangle, with optional rigid motion.
-#include "granum/engine/walls/plane.hpp"
+#include "granum/walls/plane_wall.hpp"
 
 #include <cmath>
 #include <limits>

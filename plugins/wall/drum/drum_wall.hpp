@@ -15,7 +15,6 @@
 #include <vector>
 
 #include "granum/api/wall.hpp"
-#include "granum/export.hpp"
 
 namespace granum {
 
@@ -32,7 +31,7 @@ struct DrumConfig {
   int mesh_segments = 72;
 };
 
-class GRANUM_API DrumWall final : public Wall {
+class DrumWall final : public Wall {
  public:
   explicit DrumWall(const DrumConfig& c);
   ~DrumWall() override;

@@ -11,8 +11,7 @@
 #include <vector>
 
 #include "granum/api/wall.hpp"
-#include "granum/engine/motion.hpp"
-#include "granum/export.hpp"
+#include "granum/api/motion.hpp"
 
 namespace granum {
 
@@ -23,12 +22,12 @@ struct StlTriangles {
 
 // Reads ASCII or binary STL through the geometry module's reader (granum/geometry/stl.hpp: scaling, welding with
 // a tolerance, validation); its StlError becomes a ConfigError naming the file.
-GRANUM_API StlTriangles read_stl_file(const std::filesystem::path& file, Real scale = 1.0);
+StlTriangles read_stl_file(const std::filesystem::path& file, Real scale = 1.0);
 
 // Closest point on triangle (a, b, c) to p. feature: 0 face, 1..3 edge ab, bc, ca, 4..6 vertex a, b, c.
-GRANUM_API Vec3 triangle_closest_point_feature(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, int& feature);
+Vec3 triangle_closest_point_feature(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, int& feature);
 
-class GRANUM_API StlWall final : public Wall {
+class StlWall final : public Wall {
  public:
   StlWall(StlTriangles mesh, Index material, Motion motion = {}, std::string part_name = "mesh");
   ~StlWall() override;

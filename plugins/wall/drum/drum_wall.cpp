@@ -1,5 +1,5 @@
-// Analytic drum wall (see granum/engine/walls/drum.hpp for the frame and the contact rules).
-#include "granum/engine/walls/drum.hpp"
+// Analytic drum wall (see granum/walls/drum_wall.hpp for the frame and the contact rules).
+#include "granum/walls/drum_wall.hpp"
 
 #include <cmath>
 

@@ -1,5 +1,5 @@
 // Triangle-mesh wall: STL reader, closest point on a triangle, uniform grid candidates, deduplicated contacts.
-#include "granum/engine/walls/stl.hpp"
+#include "granum/walls/stl_wall.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -3,12 +3,11 @@
 // (half sizes along u and v = normal x u). Finite planes have exact edge/corner contacts (closest point on the
 // rectangle). A sphere touches when its distance to the closest point is below r; for an infinite plane a sphere whose
 // centre is behind the plane by less than r still gets the (large) overlap r - d, beyond that it is ignored.
-// Optional rigid motion (granum/engine/motion.hpp). A rotating plane must be finite (its speed is unbounded).
+// Optional rigid motion (granum/api/motion.hpp). A rotating plane must be finite (its speed is unbounded).
 #include <vector>
 
 #include "granum/api/wall.hpp"
-#include "granum/engine/motion.hpp"
-#include "granum/export.hpp"
+#include "granum/api/motion.hpp"
 
 namespace granum {
 
@@ -21,7 +20,7 @@ struct PlaneConfig {
   Motion motion;
 };
 
-class GRANUM_API PlaneWall final : public Wall {
+class PlaneWall final : public Wall {
  public:
   explicit PlaneWall(const PlaneConfig& c);
   ~PlaneWall() override;

@@ -1,5 +1,6 @@
-// Euler and velocity-Verlet integration of rigid bodies (translation + rotation by angular momentum).
-#include "granum/engine/integrators.hpp"
+// Rigid-body rotation by angular momentum (granum/kernels/rigid_rotation.hpp): the midpoint exponential map, body by
+// body and over groups and SIMD lanes. The integrators that call it live in plugins/integrator/.
+#include "granum/kernels/rigid_rotation.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +11,7 @@ namespace granum {
 
 namespace {
 
-inline bool isotropic(const Vec3& I) { return I.x() == I.y() && I.y() == I.z(); }
+inline bool isotropic(const Vec3& I) { return isotropic_inertia(I); }
 
 // q <- exp(w dt) q (world-frame angular velocity: left multiplication).
 // The half angle h = |w| dt / 2 of a DEM step is tiny (|w| dt ~ 1e-4): below h = 1e-2 sin(h)/|w| and cos(h) come
@@ -47,11 +48,6 @@ inline bool isotropic(const Vec3& I) { return I.x() == I.y() && I.y() == I.z(); 
 // measurable (BM_ClumpEuler); the grouping in rotate_range is what pays (docs/performance.md).
 [[gnu::always_inline]] inline Vec3 omega_from_inverse(const Quat& q, const Vec3& inv_I, const Vec3& L) {
   return q * (q.conjugate() * L).cwiseProduct(inv_I);
-}
-
-[[gnu::always_inline]] inline Vec3 omega_of(const Quat& q, const Vec3& I, const Vec3& L) {
-  if (isotropic(I)) return L / I.x();
-  return omega_from_inverse(q, I.cwiseInverse(), L);
 }
 
 [[gnu::always_inline]] inline Vec3 rotate(Quat& q, const Vec3& I, const Vec3& L, Real dt) {
@@ -109,6 +105,10 @@ bool rotate_isotropic_lanes(BodyArrays& b, Real dt, std::size_t g) {
   return true;
 }
 
+}  // namespace
+
+Vec3 rotate_body(Quat& q, const Vec3& inertia, const Vec3& L, Real dt) { return rotate(q, inertia, L, dt); }
+
 // rotate() for bodies [begin, end), in groups of kGroup bodies taken stage by stage (each stage of the midpoint
 // rule for the whole group, then the next). One body's rotation is a chain of ~250 dependent operations, too long
 // for the out-of-order window to overlap the next body's: body by body, the clumps' rotation ran at the chain's
@@ -154,45 +154,5 @@ void rotate_range(BodyArrays& b, Real dt, std::size_t begin, std::size_t end) {
   }
 }
 
-}  // namespace
-
-Vec3 body_omega(const Quat& q, const Vec3& inertia, const Vec3& L) { return omega_of(q, inertia, L); }
-
-Vec3 body_angular_momentum(const Quat& q, const Vec3& inertia, const Vec3& omega) {
-  if (isotropic(inertia)) return omega * inertia.x();
-  return q * (q.conjugate() * omega).cwiseProduct(inertia);
-}
-
-Vec3 rotate_body(Quat& q, const Vec3& inertia, const Vec3& L, Real dt) { return rotate(q, inertia, L, dt); }
-
-void EulerIntegrator::pre_force(BodyArrays&, Real, std::size_t, std::size_t) const {}
-
-void EulerIntegrator::post_force(BodyArrays& b, Real dt, std::size_t begin, std::size_t end) const {
-  for (std::size_t i = begin; i < end; ++i) {
-    b.v[i] += b.force[i] * (dt / b.mass[i]);
-    b.x[i] += b.v[i] * dt;
-    b.L[i] += b.torque[i] * dt;
-  }
-  rotate_range(b, dt, begin, end);
-}
-
-void VelocityVerletIntegrator::pre_force(BodyArrays& b, Real dt, std::size_t begin, std::size_t end) const {
-  const Real h = 0.5 * dt;
-  for (std::size_t i = begin; i < end; ++i) {
-    b.v[i] += b.force[i] * (h / b.mass[i]);
-    b.x[i] += b.v[i] * dt;
-    b.L[i] += b.torque[i] * h;
-  }
-  rotate_range(b, dt, begin, end);
-}
-
-void VelocityVerletIntegrator::post_force(BodyArrays& b, Real dt, std::size_t begin, std::size_t end) const {
-  const Real h = 0.5 * dt;
-  for (std::size_t i = begin; i < end; ++i) {
-    b.v[i] += b.force[i] * (h / b.mass[i]);
-    b.L[i] += b.torque[i] * h;
-    b.omega[i] = omega_of(b.q[i], b.inertia[i], b.L[i]);
-  }
-}
 
 }  // namespace granum
