@@ -176,7 +176,7 @@ std::string outlying_summary(const TraceData& d, const std::vector<OutlyingCondi
 }
 
 ConditionCheck condition_deletion_check(const CandidateResult& best, const SurrogateModel& m, const TraceData& d,
-                                        const TraceOptions& o, int family, int condition) {
+                                        const TraceOptions& o, const Family& family, int condition) {
   ConditionCheck cc;
   cc.checked = true;
   cc.condition = condition;
@@ -187,7 +187,7 @@ ConditionCheck condition_deletion_check(const CandidateResult& best, const Surro
   r.candidate = best.candidate;
   evaluate(r, m, rest, fit0, o);
   cc.p_without = r.evaluated ? r.p_value : 1.0;
-  cc.p_holm_without = std::min(1.0, family * cc.p_without);
+  cc.p_holm_without = family.first_step(cc.p_without);
   cc.delta_bic_without = r.evaluated ? r.delta_bic : 0.0;
   cc.survives = r.evaluated && cc.p_holm_without < o.alpha && cc.delta_bic_without < 0;
   cc.message = fmt::format("without the outlying condition {} {} has p = {:.3g} (Holm {:.3g}), delta BIC = {:.3g}{}: "

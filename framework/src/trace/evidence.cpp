@@ -48,19 +48,33 @@ void evaluate(CandidateResult& r, const SurrogateModel& m, const TraceData& d, c
     r.strength_se = kNaN;
     r.ci_method = "profile";
     r.test = "LR";
-    r.statistic = std::max(0.0, 2.0 * (p.loglik_max - declared.loglik));
-    r.p_value = chi2_1_pvalue(r.statistic);
-    r.df1 = 1; r.df2 = kNaN;
+    r.df1 = 1;
     ll1 = p.loglik_max;
-    if (std::isfinite(c.named_value)) r.named_value_in_ci = c.named_value >= p.ci_low && c.named_value <= p.ci_high;
+    if (std::isfinite(c.named_value)) {
+      r.named_value_in_ci = c.named_value >= p.ci_low && c.named_value <= p.ci_high;
+      // A named transform is the model at its named value, and is scored by its own likelihood there, not by the
+      // family's maximum: a free power the data want (log ranked first at lambda-hat = 3) is not evidence for the
+      // name. 2 (l(named) - l(off)) is at most the family's likelihood ratio, so its chi2(1) p value stays valid
+      // (conservative) under the declared model.
+      const VariantFit named = fit_variant(Variant{form.x, Transform{c.transform, c.named_value}, {}}, d.y, all_rows(n));
+      ll1 = named.valid && std::isfinite(named.loglik) ? named.loglik : -std::numeric_limits<double>::infinity();
+    }
+    r.statistic = std::max(0.0, 2.0 * (ll1 - declared.loglik));
+    // Calibrated like a nested F test on the residual df: for a linear candidate LR = n log(1 + F/df) exactly, and
+    // on a small design (13 run means, 6 df) the chi2(1) limit would read noise as evidence; for large n the two
+    // agree.
+    const double df = n - declared.lin.rank - 1;
+    r.p_value = df > 0 ? study::f_pvalue(df * std::expm1(r.statistic / n), 1, df) : chi2_1_pvalue(r.statistic);
+    r.df2 = df;
   }
-  // One extra parameter (the strength) in both criteria.
+  // One extra parameter (the strength; for a named transform, the choice of the family) in both criteria.
   r.delta_aic = -2.0 * (ll1 - declared.loglik) + 2.0;
   r.delta_bic = -2.0 * (ll1 - declared.loglik) + std::log(static_cast<double>(n));
   bool est = true;
   const Eigen::VectorXd loo = loo_condition_predictions(form, d, est);
   r.loo_estimable = est;
   r.loo_rmse = est ? std::sqrt((d.y - loo).squaredNorm() / n) : std::numeric_limits<double>::infinity();
+  r.loo_rmse_interpolated = est ? rmse_over(d, d.y - loo, interpolated_conditions(d)) : std::numeric_limits<double>::infinity();
   r.status = "ok";
   r.evaluated = true;
 }

@@ -30,7 +30,7 @@ Diagnostics diagnostics(const ModelForm& f, const VariantFit& fit) {
 }  // namespace
 
 InfluenceCheck influence_check(const CandidateResult& best, const SurrogateModel& m, const TraceData& d,
-                               const TraceOptions& o, int family) {
+                               const TraceOptions& o, const Family& family) {
   InfluenceCheck ic;
   ModelForm f = candidate_form(m, d, best.candidate);
   if (f.transform != TransformKind::Identity) f.strength = best.strength_used;
@@ -83,13 +83,17 @@ InfluenceCheck influence_check(const CandidateResult& best, const SurrogateModel
     }
   }
   ic.source_row = d.source_row[static_cast<std::size_t>(ic.observation)];
-  // The same criterion as the decision: the candidate is the best of the family (the first Holm step).
+  // The question is whether the evidence rests on one run, not whether it clears the family correction a second
+  // time on one observation less: without that run the candidate must stay significant at the nominal level with
+  // delta BIC < 0. An effect carried by one gross outlier leaves nothing without it (p far above alpha); a real
+  // effect near the family's threshold loses a little, and demanding the family level again refused such effects
+  // in about one set in eight. The family-adjusted p without the run is reported.
   ic.p_without = r.evaluated ? r.p_value : 1.0;
-  ic.p_holm_without = std::min(1.0, family * ic.p_without);
+  ic.p_holm_without = family.first_step(ic.p_without);
   ic.delta_bic_without = r.evaluated ? r.delta_bic : 0.0;
-  ic.survives = r.evaluated && ic.p_holm_without < o.alpha && ic.delta_bic_without < 0;
+  ic.survives = r.evaluated && ic.p_without < o.alpha && ic.delta_bic_without < 0;
   ic.message = fmt::format("without its most influential run (observation {}{}, Cook's D = {:.3g}{}) {} has p = {:.3g} "
-                           "(Holm {:.3g}), delta BIC = {:.3g}: {}", ic.observation + 1,
+                           "(family-adjusted {:.3g}), delta BIC = {:.3g}: {}", ic.observation + 1,
                            ic.source_row ? fmt::format(", data row {}", ic.source_row) : "", ic.cooks_distance,
                            ic.observation != worst ? fmt::format("; largest pull on the strength, largest D {:.3g}", d_worst) : "",
                            best.candidate.name, ic.p_without, ic.p_holm_without, ic.delta_bic_without,

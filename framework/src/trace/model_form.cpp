@@ -1,4 +1,5 @@
 // Building and fitting the declared model with or without one candidate, and its signature.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -67,6 +68,32 @@ Eigen::VectorXd loo_condition_predictions(const ModelForm& f, const TraceData& d
     for (int r : d.rows_of(g)) pred(r) = p(r);
   }
   return pred;
+}
+
+std::vector<bool> interpolated_conditions(const TraceData& d) {
+  const long g = d.conditions.rows();
+  std::vector<bool> inside(static_cast<std::size_t>(g), true);
+  for (long c = 0; c < g; ++c)
+    for (long f = 0; f < d.conditions.cols() && inside[static_cast<std::size_t>(c)]; ++f) {
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (long k = 0; k < g; ++k)
+        if (k != c) { lo = std::min(lo, d.conditions(k, f)); hi = std::max(hi, d.conditions(k, f)); }
+      const double v = d.conditions(c, f), tol = 1e-12 * std::max(1.0, std::abs(v));
+      inside[static_cast<std::size_t>(c)] = v >= lo - tol && v <= hi + tol;
+    }
+  return inside;
+}
+
+double rmse_over(const TraceData& d, const Eigen::VectorXd& residual, const std::vector<bool>& conditions) {
+  const bool any = std::find(conditions.begin(), conditions.end(), true) != conditions.end();
+  double ss = 0;
+  int n = 0;
+  for (int i = 0; i < d.n(); ++i)
+    if (!any || conditions[static_cast<std::size_t>(d.condition[static_cast<std::size_t>(i)])]) {
+      ss += residual(i) * residual(i);
+      ++n;
+    }
+  return n > 0 ? std::sqrt(ss / n) : std::numeric_limits<double>::quiet_NaN();
 }
 
 double correlation(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {

@@ -32,6 +32,12 @@ json errors_json(const ErrorSummary& e) {
           {"lack_of_fit_p", num(e.lack_of_fit.p_value)}, {"lack_of_fit", lof_json(e.lack_of_fit)}};
 }
 
+json noise_json(const NoiseCheck& c) {
+  return {{"checked", c.checked}, {"declared_sd", num(c.declared_sd)}, {"sd", num(c.sd)}, {"df", c.df},
+          {"chi2", num(c.chi2)}, {"p_value", num(c.p_value)}, {"p_below", num(c.p_below)}, {"exceeds", c.exceeds},
+          {"below", c.below}, {"message", c.message}};
+}
+
 const char* kind_name(CandidateKind k) {
   switch (k) {
     case CandidateKind::Term: return "term";
@@ -62,7 +68,10 @@ json trace_to_json(const TraceResult& r) {
     json e = {{"name", c.candidate.name}, {"kind", kind_name(c.candidate.kind)}, {"status", c.status}};
     e["screen"] = {{"test", "score"}, {"screened", c.screened}, {"statistic", num(c.score_statistic)},
                    {"p_value", num(c.score_p)}, {"p_holm", num(c.score_p_holm)}};
+    e["aliases"] = c.aliases;
     if (!c.evaluated) { skipped.push_back(e); continue; }
+    e["tried"] = c.tried;
+    e["refusal"] = c.refusal;
     e["rank"] = c.rank;
     e["delta_bic"] = num(c.delta_bic);
     e["delta_aic"] = num(c.delta_aic);
@@ -102,8 +111,11 @@ json trace_to_json(const TraceResult& r) {
     ns.push_back(e);
   }
   j["not_separable"] = ns;
-  j["screen"] = {{"test", "score (Lagrange multiplier), chi2 1 df"}, {"correction", "Holm"},
-                 {"family", r.screened}, {"refitted", r.refitted}};
+  j["screen"] = {{"test", "score (Lagrange multiplier), chi2 1 df"}, {"correction", "step-down min-p over alias groups (Westfall-Young; Bonferroni below 0.001)"},
+                 {"family", r.family}, {"screened", r.screened}, {"refitted", r.refitted},
+                 {"alias_groups", r.alias_groups}};
+  j["noise"] = noise_json(r.noise);
+  j["noise_after"] = noise_json(r.noise_after);
   json conf = json::array();
   for (const auto& c : r.confounded)
     conf.push_back({{"candidate", c.candidate}, {"source", c.source}, {"declared_term", c.declared_term},

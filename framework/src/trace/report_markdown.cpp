@@ -34,6 +34,7 @@ std::string trace_to_markdown(const TraceResult& r, const std::string& title) {
                      r.residual.df_lack_of_fit, r.residual.df_pure_error, g4(r.residual.p_value),
                      r.significant ? "significant" : "not significant", g4(r.error_before.pure_error_sd));
   }
+  if (r.noise.checked) m += fmt::format("Declared noise: {}.\n\n", r.noise.message);
   if (r.pseudo_replication.checked)
     m += fmt::format("Pseudo-replication: **{}** — {}.\n\n", r.pseudo_replication.detected ? "detected" : "not detected",
                      r.pseudo_replication.message);
@@ -50,9 +51,11 @@ std::string trace_to_markdown(const TraceResult& r, const std::string& title) {
   if (any) {
     m += "ΔBIC, ΔAIC = (declared + candidate) − declared (negative favours the candidate). Match = correlation of "
          "the candidate's signature with the declared residual.\n\n"
-         "Score = Lagrange-multiplier screen from the declared fit; p Holm = joint-refit p adjusted over the "
-         "family of " + std::to_string(r.screened) + " candidates. VIF vs the declared terms (linear candidates).\n\n"
-         "| rank | candidate | match | strength | 95 % interval | test | p | p Holm | score p | ΔBIC | ΔAIC | LOO RMSE | VIF |\n"
+         "Score = Lagrange-multiplier screen from the declared fit; p adj. = joint-refit p adjusted (step-down min-p) over the "
+         "family of " + std::to_string(r.family) + " hypotheses (" + std::to_string(r.screened) + " candidates, aliases "
+         "grouped). VIF vs the declared terms (linear candidates). Candidates are tried in rank order; the first "
+         "that passes every check is added.\n\n"
+         "| rank | candidate | match | strength | 95 % interval | test | p | p adj. | score p | ΔBIC | ΔAIC | LOO RMSE | VIF |\n"
          "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& c : r.candidates) {
       if (!c.evaluated) continue;
@@ -66,6 +69,12 @@ std::string trace_to_markdown(const TraceResult& r, const std::string& title) {
         m += fmt::format("\n{}: the named value {:g} is {} the 95 % interval of the strength.", c.candidate.name,
                          c.candidate.named_value, c.named_value_in_ci ? "inside" : "outside");
     m += "\n\n";
+    for (const auto& g : r.alias_groups)
+      if (g.size() > 1)
+        m += fmt::format("Aliases on this design (one hypothesis, the same signature): {}.\n\n", fmt::join(g, " = "));
+    for (const auto& c : r.candidates)
+      if (c.tried && !c.refusal.empty()) m += fmt::format("- tried {}: {}\n", c.candidate.name, c.refusal);
+    m += "\n";
   }
   for (const auto& c : r.candidates)
     if (!c.evaluated) m += fmt::format("- {}: {}\n", c.candidate.name, c.status);
@@ -81,6 +90,8 @@ std::string trace_to_markdown(const TraceResult& r, const std::string& title) {
   m += fmt::format("\n## 4. Decision\n\n{}\n\n", r.decision);
   if (r.influence.checked) m += fmt::format("Influence check: {}.\n\n", r.influence.message);
   if (r.condition_check.checked) m += fmt::format("Outlying-condition check: {}.\n\n", r.condition_check.message);
+  if (r.added && r.noise_after.checked && r.noise_after.message != r.noise.message)
+    m += fmt::format("Declared noise after: {}.\n\n", r.noise_after.message);
   if (r.unexplained.present) {
     m += fmt::format("**Unexplained discrepancy**: RMS {} ({} × pure-error sd) beyond replicate noise. Largest "
                      "standardised condition residuals:\n\n| condition | residual | z |\n|---|---|---|\n",

@@ -2,6 +2,8 @@
 // Internal pieces of the robustness checks of the trace ("a trace that does not fool itself"): score
 // screen, Holm, confounding, influence, outlying runs and conditions, pseudo-replication, heteroscedasticity,
 // unexplained discrepancy. Each lives in its own source file; trace.cpp only sequences them.
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "trace/trace_internal.hpp"
@@ -17,6 +19,35 @@ void score_test(CandidateResult& r, const SurrogateModel& m, const TraceData& d,
 // Holm step-down adjusted p values (same order as p).
 std::vector<double> holm_adjust(const std::vector<double>& p);
 
+// family.cpp: groups of screened candidates whose signatures have |cos| > alias_cos (sets alias_group and aliases).
+std::vector<std::vector<std::size_t>> group_aliases(std::vector<CandidateResult>& c, double alias_cos);
+// The null distribution of the members' p values (one signature per alias group), simulated with a fixed seed.
+// named_offsets[g]: per member of group g, a named transform's distance from its off value in standard errors
+// along its signature (its statistic is one-sided), NaN for a two-sided member; empty: all two-sided.
+class Family {
+ public:
+  Family() = default;
+  Family(const std::vector<Eigen::VectorXd>& signatures, const std::vector<std::vector<double>>& named_offsets,
+         int draws = 20000);
+  int size() const { return static_cast<int>(p_.cols()); }
+  // p adjusted against the whole family: P(min over all members p <= p) (the first step of the step-down).
+  double first_step(double p) const;
+  // Step-down min-p adjusted p values of the members (in the order of p).
+  std::vector<double> step_down(const std::vector<double>& p) const;
+
+ private:
+  // P(min over `members` p <= p); Bonferroni where fewer than kMinCount draws fall at or below p.
+  double tail(double p, const std::vector<long>& members) const;
+  static constexpr long kMinCount = 20;
+  Eigen::MatrixXd p_;  // draws x members
+};
+// Per candidate (in the order of p): the step-down adjusted p of its group (a group's p is its smallest member p).
+std::vector<double> adjust_over_groups(const Family& family, const std::vector<std::vector<std::size_t>>& groups,
+                                       const std::vector<double>& p);
+
+// noise_level.cpp: the pure error of `pure_error` against a declared noise sd (`what` names it in the message).
+NoiseCheck check_noise_level(const LackOfFit& pure_error, double declared_sd, double alpha, const std::string& what);
+
 // confounding.cpp: VIF and largest |cos| with a declared term (linear candidates; NaN for transforms).
 void collinearity(CandidateResult& r, const SurrogateModel& m, const TraceData& d);
 bool is_confounded(const CandidateResult& r, const TraceOptions& o);
@@ -31,7 +62,7 @@ Confounding separating_run(const CandidateResult& r, const SurrogateModel& m, co
 
 // influence.cpp
 InfluenceCheck influence_check(const CandidateResult& best, const SurrogateModel& m, const TraceData& d,
-                               const TraceOptions& o, int family);
+                               const TraceOptions& o, const Family& family);
 std::vector<Outlier> outlying_runs(const ModelForm& f, const VariantFit& fit, const TraceData& d, double alpha);
 
 // condition_outliers.cpp: each condition mean against the form fitted without that condition, with the pure-error
@@ -42,9 +73,9 @@ std::vector<OutlyingCondition> outlying_conditions(const ModelForm& f, const Var
 // with all their runs (not a bad run).
 std::string outlying_summary(const TraceData& d, const std::vector<OutlyingCondition>& outlying);
 // The candidate's evidence with every observation of condition `condition` deleted (criterion of the influence
-// check: Bonferroni-adjusted p < alpha and delta BIC < 0).
+// check: p adjusted against the whole family < alpha and delta BIC < 0).
 ConditionCheck condition_deletion_check(const CandidateResult& best, const SurrogateModel& m, const TraceData& d,
-                                        const TraceOptions& o, int family, int condition);
+                                        const TraceOptions& o, const Family& family, int condition);
 // Lack-of-fit test of the fitted form on the observations outside `conditions`.
 LackOfFit lack_of_fit_without(const ModelForm& f, const VariantFit& fit, const TraceData& d,
                               const std::vector<int>& conditions);
@@ -58,6 +89,35 @@ TraceData run_means(const TraceData& d, const std::vector<int>& runs);
 // heteroscedasticity.cpp
 Heteroscedasticity check_heteroscedasticity(const TraceData& d, const SurrogateModel& m, const ModelForm& declared,
                                             const TraceOptions& o);
+
+// acceptance.cpp: the checks a ranked candidate must pass to be added (the loop tries them in rank order).
+struct AcceptanceContext {
+  const SurrogateModel& m;
+  const TraceData& d;
+  const TraceOptions& o;
+  const Family& family;                         // the multiplicity family (alias groups)
+  double loo_before;                            // leave-one-condition-out RMSE of the declared model
+  double loo_before_interpolated;               // the same over the interpolated conditions
+  const Eigen::VectorXd& weights;               // heteroscedastic weights (empty: none)
+  const std::vector<OutlyingCondition>& declared_outlying;  // outlying conditions of the declared model
+  // Conditions for which an earlier-ranked candidate was refused as resting on a bad run there.
+  const std::vector<int>& suspect_conditions;
+  const std::vector<bool>& interpolated;        // per condition: predicting it from the others is an interpolation
+  int typical_n;                                // median observations per condition
+};
+struct Acceptance {
+  bool accepted = false;
+  bool confounded = false;                      // refused as confounded with the declared terms
+  std::string refusal;                          // why not (a clause: "A3 does not ...")
+  InfluenceCheck influence;
+  ConditionCheck condition_check;
+  std::optional<OutlyingCondition> refused_for;  // the outlying condition it was refused for
+  std::vector<std::string> steps, warnings;
+  ModelForm form;                               // the model with the candidate on (when the checks got that far)
+  VariantFit fit;
+  Transform transform;
+};
+Acceptance accept_candidate(const CandidateResult& c, const AcceptanceContext& context);
 
 // discrepancy.cpp
 // The outlying conditions (of the same fit) are named in the advice as runs to re-run.

@@ -36,6 +36,7 @@ void score_test(CandidateResult& r, const SurrogateModel& m, const TraceData& d,
     const double score = (lp - lm) / (2 * h), info = -(lp - 2 * l0 + lm) / (h * h);
     if (!std::isfinite(score) || !(info > 0)) return;
     r.score_statistic = score * score / info;
+    r.score_information = info;
   }
   r.score_p = chi2_1_pvalue(r.score_statistic);
   r.screened = true;

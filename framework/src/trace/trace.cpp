@@ -21,12 +21,24 @@ using namespace detail;
 
 namespace {
 
+// |cos| of two signatures above which the candidates are one hypothesis on these data (exact aliases, up to
+// rounding and the transforms' finite differences).
+constexpr double kAliasCos = 1.0 - 1e-8;
+
 bool is_factor_only(const Candidate& c) { return c.kind == CandidateKind::Term || c.kind == CandidateKind::Transform; }
 
 std::string point_text(const std::vector<std::string>& f, const Eigen::VectorXd& x) {
   std::string s;
   for (std::size_t i = 0; i < f.size(); ++i) s += fmt::format("{}{} = {:g}", i ? ", " : "", f[i], x(static_cast<long>(i)));
   return s;
+}
+
+// When nothing is added: a pure error above the declared noise is an effect no candidate explains.
+std::string noise_sentence(const NoiseCheck& n) {
+  if (!n.exceeds) return "";
+  return fmt::format(" The pure error exceeds the declared noise (sd {:.4g} vs {:.4g}, p = {:.3g}): something changes "
+                     "from run to run that no candidate explains; record the run order and the conditions of each run "
+                     "and offer them as drift or covariate candidates.", n.sd, n.declared_sd, n.p_value);
 }
 
 // Names the conditions of the final model that are outlying as a whole (a bad run moves a condition mean, not
@@ -95,13 +107,17 @@ TraceResult run_trace(const TraceData& data, const SurrogateModel& m, const std:
                                 m.terms.size(), d.n(), d.groups(),
                                 R.pseudo_replication.averaged ? " (run means: pseudo-replication detected)" : ""));
 
-  // Step 2: residual against replicate noise (weighted when the noise is heteroscedastic).
+  // Step 2: residual against replicate noise (weighted when the noise is heteroscedastic), and the pure error
+  // against a declared noise level.
   R.error_before = error_summary(f0, d, fit0, Transform{});
   R.residual = R.error_before.lack_of_fit;
   R.heteroscedasticity = check_heteroscedasticity(d, m, f0, o);
   const LackOfFit& gate = R.heteroscedasticity.weighted ? R.heteroscedasticity.weighted_lack_of_fit : R.residual;
   R.significant = gate.testable && gate.p_value < o.alpha;
   if (R.heteroscedasticity.detected) R.warnings.push_back("heteroscedasticity: " + R.heteroscedasticity.message);
+  R.noise = check_noise_level(R.residual, o.noise_sd, o.alpha, "pure error");
+  R.noise_after = R.noise;
+  if (R.noise.checked && (R.noise.exceeds || R.noise.below)) R.warnings.push_back("noise: " + R.noise.message);
   const Eigen::VectorXd res0 = d.y - fit0.predicted;
   const Eigen::VectorXd loo0 = [&] { bool e; return loo_condition_predictions(f0, d, e); }();
   const Eigen::VectorXd mean_y = condition_means(d, d.y);
@@ -147,7 +163,12 @@ TraceResult run_trace(const TraceData& data, const SurrogateModel& m, const std:
                                 gate.df_lack_of_fit, gate.df_pure_error, gate.p_value,
                                 R.heteroscedasticity.weighted ? " (weighted: heteroscedastic noise)" : "",
                                 R.significant ? "the residual exceeds replicate noise" : "not significant"));
-  if (!R.significant) {
+  if (R.noise.checked) R.steps.push_back("2a. " + R.noise.message);
+  // The candidates' own tests, corrected for the family, decide; the lack-of-fit test is one more screen, not a
+  // gate. Under heteroscedastic noise the candidates' unweighted tests are not valid, so the weighted lack-of-fit
+  // test stays a gate there.
+  const bool gated = o.lack_of_fit_gate || R.heteroscedasticity.weighted;
+  if (!R.significant && gated) {
     R.decision = R.heteroscedasticity.weighted
                      ? fmt::format("The replicate noise is heteroscedastic (Brown-Forsythe p = {:.3g}); weighted by it, "
                                    "the residual is within noise (lack of fit p = {:.3g}, unweighted {:.3g}): the spread "
@@ -155,6 +176,7 @@ TraceResult run_trace(const TraceData& data, const SurrogateModel& m, const std:
                                    R.heteroscedasticity.p_value, gate.p_value, R.residual.p_value)
                      : fmt::format("The residual is within replicate noise (lack of fit p = {:.3g} >= alpha = {:g}); "
                                    "nothing was added.", gate.p_value, o.alpha);
+    R.decision += noise_sentence(R.noise);
     for (const auto& c : candidates) {
       CandidateResult cr;
       cr.candidate = c;
@@ -164,25 +186,17 @@ TraceResult run_trace(const TraceData& data, const SurrogateModel& m, const std:
     return finish(f0, fit0, false);
   }
 
-  // Step 3a: screen every candidate by its score test from the declared fit (cheap), Holm over the family.
+  // Step 3a: screen every candidate by its score test from the declared fit (cheap).
   const Eigen::MatrixXd grid = level_grid(d);
   std::vector<Eigen::VectorXd> sig_new(candidates.size());
-  std::vector<double> score_p;
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     CandidateResult cr;
     cr.candidate = candidates[i];
     score_test(cr, m, d, fit0);
-    if (cr.screened) score_p.push_back(cr.score_p);
     R.candidates.push_back(cr);
   }
-  R.screened = static_cast<int>(score_p.size());
-  {
-    const auto adj = holm_adjust(score_p);
-    std::size_t k = 0;
-    for (auto& c : R.candidates)
-      if (c.screened) c.score_p_holm = adj[k++];
-  }
-  // Step 3b: confirm the strongest by a joint refit (declared coefficients + strength) with signatures.
+  // Step 3b: confirm the strongest by a joint refit (declared coefficients + strength); signatures of all, since
+  // they say which candidates are aliases of one another.
   std::vector<std::size_t> by_score(R.candidates.size());
   for (std::size_t i = 0; i < by_score.size(); ++i) by_score[i] = i;
   std::stable_sort(by_score.begin(), by_score.end(), [&](std::size_t a, std::size_t b) {
@@ -190,35 +204,68 @@ TraceResult run_trace(const TraceData& data, const SurrogateModel& m, const std:
     if (x.screened != y.screened) return x.screened;
     return x.score_statistic > y.score_statistic;
   });
+  std::vector<bool> screened_out(R.candidates.size(), false);
   for (std::size_t k = 0; k < by_score.size(); ++k) {
     CandidateResult& cr = R.candidates[by_score[k]];
-    if (!cr.screened) {
-      // Aliased (zero signature) or a transform not defined here: the refit says which.
-    } else if (o.confirm_max > 0 && static_cast<int>(k) >= o.confirm_max) {
-      cr.status = fmt::format("screened out: score test only (Holm p = {:.3g}); not among the {} strongest",
-                              cr.score_p_holm, o.confirm_max);
-      continue;
-    }
     signature(m, d, cr.candidate, grid, cr.signature, sig_new[by_score[k]]);
     cr.signature_condition = condition_means(d, cr.signature);
     cr.match = correlation(cr.signature, res0);
+    // Not screened: aliased with the declared model (zero signature) or a transform not defined here; the refit
+    // says which.
+    if (cr.screened && o.confirm_max > 0 && static_cast<int>(k) >= o.confirm_max) {
+      screened_out[by_score[k]] = true;
+      continue;
+    }
     evaluate(cr, m, d, fit0, o);
     collinearity(cr, m, d);
     if (cr.evaluated) ++R.refitted;
   }
-  // Holm over the family of screened candidates: confirmed ones by their joint-refit p, the rest by the score p.
-  {
-    std::vector<double> p;
-    std::vector<std::size_t> idx;
-    for (std::size_t i = 0; i < R.candidates.size(); ++i) {
-      const auto& c = R.candidates[i];
-      if (!c.screened && !c.evaluated) continue;
-      p.push_back(c.evaluated ? c.p_value : c.score_p);
-      idx.push_back(i);
+  // The family: alias groups of the screened and the confirmed candidates, corrected by the step-down min-p over
+  // the groups (family.cpp), for the score p values and for the confirming ones (joint-refit p; score p for those
+  // not refitted).
+  const auto groups = group_aliases(R.candidates, kAliasCos);
+  R.family = static_cast<int>(groups.size());
+  std::vector<Eigen::VectorXd> representatives;
+  std::vector<std::vector<double>> named_offsets;  // per group and member: a named transform's distance, else NaN
+  for (const auto& g : groups) {
+    representatives.push_back(R.candidates[g.front()].signature);
+    std::vector<double> offsets;
+    for (std::size_t i : g) {
+      const CandidateResult& c = R.candidates[i];
+      const bool named = c.evaluated && c.candidate.kind == CandidateKind::Transform &&
+                         std::isfinite(c.candidate.named_value) && c.score_information > 0;
+      offsets.push_back(named ? std::abs(c.candidate.named_value - c.candidate.off_value()) *
+                                    std::sqrt(c.score_information)
+                              : kNaN);
     }
-    const auto adj = holm_adjust(p);
-    for (std::size_t k = 0; k < idx.size(); ++k) R.candidates[idx[k]].p_holm = adj[k];
-    R.screened = static_cast<int>(idx.size());  // the family size of the correction
+    named_offsets.push_back(offsets);
+  }
+  // Confirming p values: a named transform's is for its named value; score p values are all two-sided.
+  const Family family(representatives, named_offsets), score_family(representatives, {});
+  for (const auto& g : groups) {
+    std::vector<std::string> names;
+    for (std::size_t i : g) names.push_back(R.candidates[i].candidate.name);
+    R.alias_groups.push_back(names);
+  }
+  {
+    std::vector<double> score_p, confirm_p;
+    for (const auto& c : R.candidates) {
+      score_p.push_back(c.score_p);
+      confirm_p.push_back(c.evaluated ? c.p_value : c.score_p);
+    }
+    const auto score_adj = adjust_over_groups(score_family, groups, score_p);
+    const auto confirm_adj = adjust_over_groups(family, groups, confirm_p);
+    for (std::size_t i = 0; i < R.candidates.size(); ++i) {
+      auto& c = R.candidates[i];
+      if (c.alias_group < 0) continue;
+      c.score_p_holm = score_adj[i];
+      c.p_holm = confirm_adj[i];
+      if (screened_out[i])
+        c.status = fmt::format("screened out: score test only (Holm p = {:.3g}); not among the {} strongest",
+                               c.score_p_holm, o.confirm_max);
+    }
+    R.screened = 0;
+    for (const auto& c : R.candidates) R.screened += c.alias_group >= 0;
   }
   // Not separable: near-collinear signatures over the observations.
   for (std::size_t i = 0; i < R.candidates.size(); ++i)
@@ -264,108 +311,88 @@ TraceResult run_trace(const TraceData& data, const SurrogateModel& m, const std:
   });
   int rank = 0;
   for (auto& c : R.candidates) if (c.evaluated) c.rank = ++rank;
-  R.steps.push_back(fmt::format("3. screened {} candidate(s) by score tests (Holm), confirmed {} by joint refits; {} "
-                                "pair(s) not separable, {} confounded with the declared terms", R.screened, rank,
-                                R.not_separable.size(), R.confounded.size()));
+  R.steps.push_back(fmt::format("3. screened {} candidate(s) by score tests ({} hypotheses once aliases are grouped, "
+                                "step-down min-p), confirmed {} by joint refits; {} pair(s) not separable, {} confounded with the "
+                                "declared terms", R.screened, R.family, rank, R.not_separable.size(),
+                                R.confounded.size()));
 
-  // Step 4: add the best only if its evidence holds (Holm), it is not confounded, it predicts left-out
-  // conditions better, and the evidence survives deleting its most influential run.
+  // Step 4: try the ranked candidates in order; the first that passes every check (acceptance.cpp) is added.
+  const std::string residual_text =
+      R.significant ? "The residual is significant"
+                    : fmt::format("The lack of fit is within replicate noise (p = {:.3g})", gate.p_value);
   auto stop = [&](std::string why) {
-    R.decision = std::move(why);
+    R.decision = std::move(why) + noise_sentence(R.noise);
     R.steps.push_back("4. " + R.decision);
     return finish(f0, fit0, false);
   };
-  if (rank == 0) return stop("The residual is significant but no candidate could be evaluated; nothing was added.");
-  const CandidateResult& best = R.candidates.front();
-  if (!(best.p_holm < o.alpha) || !(best.delta_bic < 0))
-    return stop(fmt::format("The residual is significant but the best candidate, {}, does not explain it (p = {:.3g}, "
-                            "Holm-adjusted over {} candidates {:.3g}, delta BIC = {:.3g}); nothing was added: the "
-                            "discrepancy is unexplained by the candidates.", best.candidate.name, best.p_value,
-                            R.screened, best.p_holm, best.delta_bic));
-  if (best.candidate.kind == CandidateKind::Transform && std::isfinite(best.candidate.named_value) &&
-      !best.named_value_in_ci) {
-    // The family fits, but far from the transform the name states (e.g. "log" with lambda-hat = 2.9): the named
-    // transform itself is not what the data show, and the trace does not swap in another one silently.
-    return stop(fmt::format("The best candidate family is {}'s, but at strength {:.4g} (95% [{:.4g}, {:.4g}]), which "
-                            "excludes the named value {:g}: {} itself does not explain the residual; nothing was "
-                            "added (try boxcox for a free power).", best.candidate.name, best.strength, best.ci_low,
-                            best.ci_high, best.candidate.named_value, best.candidate.name));
-  }
-  if (is_confounded(best, o)) {
-    R.attribution = "confounded";
-    const Confounding sep = separating_run(best, m, d);
-    return stop(fmt::format("{} explains the residual (p = {:.3g}) but is confounded with the declared model: {}. "
-                            "Nothing was added.", best.candidate.name, best.p_value, sep.advice));
-  }
-  if (!(best.loo_rmse < R.error_before.loo_rmse))
-    return stop(fmt::format("{} fits better in-sample (p = {:.3g}) but does not improve the leave-one-condition-out "
-                            "RMSE ({:.4g} vs {:.4g}{}); nothing was added.", best.candidate.name, best.p_value,
-                            best.loo_rmse, R.error_before.loo_rmse,
-                            best.loo_estimable ? "" : ": not estimable with some condition left out"));
-  if (o.influence_check) {
-    R.influence = influence_check(best, m, d, o, std::max(1, R.screened));
-    R.steps.push_back("4a. " + R.influence.message);
-    if (R.influence.checked && !R.influence.survives)
-      return stop(fmt::format("{} explains the residual only with observation {}{} (Cook's D = {:.3g}): without it "
-                              "p = {:.3g} (Holm {:.3g}); nothing was added. Check and re-run that run.",
-                              best.candidate.name, R.influence.observation + 1,
-                              R.influence.source_row ? fmt::format(" (data row {})", R.influence.source_row) : "",
-                              R.influence.cooks_distance, R.influence.p_without, R.influence.p_holm_without));
-  }
-  const ModelForm f1 = [&] {
-    ModelForm f = candidate_form(m, d, best.candidate);
-    if (f.transform != TransformKind::Identity) f.strength = best.strength_used;
-    return f;
+  if (rank == 0) return stop(residual_text + " and no candidate could be evaluated; nothing was added.");
+  const std::vector<OutlyingCondition> declared_outlying =
+      o.condition_outliers ? outlying_conditions(f0, fit0, d, R.heteroscedasticity.weights, o.alpha)
+                           : std::vector<OutlyingCondition>{};
+  std::vector<int> suspects;  // conditions a refused candidate was fitted to (a bad run there)
+  const std::vector<bool> interpolated = interpolated_conditions(d);
+  const int typical_n = [&] {
+    std::vector<int> n;
+    for (int g = 0; g < d.groups(); ++g) n.push_back(static_cast<int>(d.rows_of(g).size()));
+    std::nth_element(n.begin(), n.begin() + static_cast<long>(n.size() / 2), n.end());
+    return n[n.size() / 2];
   }();
-  Transform t1;
-  const VariantFit fit1 = fit_form(f1, d.y, all_rows(d.n()), false, &t1);
-  if (o.condition_outliers) {
-    const std::vector<OutlyingCondition> with_candidate =
-        outlying_conditions(f1, fit1, d, R.heteroscedasticity.weights, o.alpha);
-    // A condition still outlying with the candidate on is not what the candidate explains: it must keep its
-    // evidence without it, or it is fitted to that one bad run.
-    for (const auto& c : with_candidate) {
-      R.condition_check = condition_deletion_check(best, m, d, o, std::max(1, R.screened), c.condition);
-      R.steps.push_back("4b. " + R.condition_check.message);
-      if (R.condition_check.survives) continue;
-      refused_for = c;
-      return stop(fmt::format("{} explains the residual (p = {:.3g}) only through the condition {}, whose mean is "
-                              "outlying as a whole with {} on (t = {:.3g}, Bonferroni p = {:.3g}): without it p = "
-                              "{:.3g} (Holm {:.3g}); nothing was added. {}",
-                              best.candidate.name, best.p_value,
-                              point_text(d.factors, d.conditions.row(c.condition).transpose()), best.candidate.name,
-                              c.t, c.p_bonferroni, R.condition_check.p_without, R.condition_check.p_holm_without,
-                              c.runs == 1 ? "Re-run that run: it looks like a bad run, and neither runs near it nor "
-                                            "an effect fitted to it would mend that."
-                                          : "Its runs depart together: check what they share."));
+  const AcceptanceContext context{m, d, o, family, R.error_before.loo_rmse, rmse_over(d, d.y - loo0, interpolated),
+                                  R.heteroscedasticity.weights, declared_outlying, suspects, interpolated, typical_n};
+  std::optional<Acceptance> chosen;
+  std::size_t chosen_index = 0;
+  int refused = 0;
+  for (std::size_t i = 0; i < R.candidates.size() && !chosen; ++i) {
+    CandidateResult& c = R.candidates[i];
+    if (!c.evaluated) continue;
+    Acceptance acc = accept_candidate(c, context);
+    c.tried = true;
+    for (const auto& step : acc.steps) R.steps.push_back(step);
+    if (acc.accepted) {
+      chosen = std::move(acc);
+      chosen_index = i;
+      break;
     }
-    // A condition outlying under the declared model that the candidate does explain: on a small design a real
-    // effect can rest on one condition (a cubic term on its axial point), and so would a bad run there. The
-    // candidate is added, and the report says which run to repeat to tell them apart.
-    for (const auto& c : outlying_conditions(f0, fit0, d, R.heteroscedasticity.weights, o.alpha)) {
-      if (std::any_of(with_candidate.begin(), with_candidate.end(),
-                      [&](const OutlyingCondition& k) { return k.condition == c.condition; }))
-        continue;
-      const ConditionCheck cc = condition_deletion_check(best, m, d, o, std::max(1, R.screened), c.condition);
-      R.steps.push_back("4b. " + cc.message);
-      if (!R.condition_check.checked || R.condition_check.survives) R.condition_check = cc;
-      if (!cc.survives)
-        R.warnings.push_back(fmt::format(
-            "the evidence for {} rests on the condition {} (without it p = {:.3g}, Holm {:.3g}), which is outlying as a "
-            "whole under the declared model (t = {:.3g}): a bad run there would look the same on this design; re-run "
-            "it to confirm {}", best.candidate.name, point_text(d.factors, d.conditions.row(c.condition).transpose()),
-            cc.p_without, cc.p_holm_without, c.t, best.candidate.name));
+    c.refusal = acc.refusal;
+    if (acc.refused_for) suspects.push_back(acc.refused_for->condition);
+    if (refused++ == 0) {
+      // The best-ranked candidate's checks and refusal are the ones the report shows when nothing is added.
+      R.influence = acc.influence;
+      R.condition_check = acc.condition_check;
+      refused_for = acc.refused_for;
+      if (acc.confounded) R.attribution = "confounded";
     }
   }
+  if (!chosen) {
+    const CandidateResult& first = R.candidates.front();
+    std::string others;
+    if (refused > 1) others = fmt::format(" The other {} candidate(s) were tried in rank order and refused too.", refused - 1);
+    return stop(fmt::format("{}, but no candidate passes every check: {}. Nothing was added.{}", residual_text,
+                            first.refusal, others));
+  }
+  const CandidateResult& best = R.candidates[chosen_index];
+  R.influence = chosen->influence;
+  R.condition_check = chosen->condition_check;
+  refused_for.reset();
+  for (const auto& w : chosen->warnings) R.warnings.push_back(w);
+  const ModelForm& f1 = chosen->form;
+  const VariantFit& fit1 = chosen->fit;
+  const Transform& t1 = chosen->transform;
   R.added = best.candidate.name;
   R.attribution = "unique";
+  for (const auto& a : best.aliases) {
+    // An alias is the same column on this design: the data cannot say which of the two it is.
+    if (std::find(R.alternatives.begin(), R.alternatives.end(), a) == R.alternatives.end()) R.alternatives.push_back(a);
+    R.attribution = "not_separable";
+  }
   for (const auto& ns : R.not_separable) {
     const std::string other = ns.a == best.candidate.name ? ns.b : ns.b == best.candidate.name ? ns.a : "";
     if (other.empty()) continue;
     for (const auto& c : R.candidates)
       if (c.candidate.name == other && c.evaluated && c.delta_bic - best.delta_bic < o.ambiguous_delta_bic) {
         R.attribution = "not_separable";
-        R.alternatives.push_back(other);
+        if (std::find(R.alternatives.begin(), R.alternatives.end(), other) == R.alternatives.end())
+          R.alternatives.push_back(other);
       }
   }
   R.error_after = error_summary(f1, d, fit1, t1);
@@ -389,7 +416,19 @@ TraceResult run_trace(const TraceData& data, const SurrogateModel& m, const std:
                                ? fmt::format(" The attribution is NOT unique: {} explains these data as well (not "
                                              "separable); see not_separable for the run that would tell them apart.", alt)
                                : "");
+  if (!R.significant && R.residual.testable)
+    R.decision += fmt::format(" The lack-of-fit test alone did not flag the residual (p = {:.3g}): {}.", R.residual.p_value,
+                              is_factor_only(best.candidate)
+                                  ? "the candidate's own 1-df test is sharper than the omnibus test"
+                                  : "the effect changes between the replicates of a condition and so hides in the pure error");
   R.steps.push_back("4. " + R.decision);
+  if (!is_factor_only(best.candidate)) {
+    // Drift or a covariate explains part of the spread within conditions: the pure error of the final model is
+    // what is left of it.
+    R.noise_after = check_noise_level(R.error_after.lack_of_fit, o.noise_sd, o.alpha,
+                                      "pure error with " + best.candidate.name);
+    if (R.noise_after.checked) R.steps.push_back("5a. " + R.noise_after.message);
+  }
   if (R.error_after.lack_of_fit.testable)
     R.steps.push_back(fmt::format("5. after: lack of fit p = {:.4g} ({})", R.error_after.lack_of_fit.p_value,
                                   R.error_after.lack_of_fit.p_value < o.alpha ? "still significant" : "within noise"));

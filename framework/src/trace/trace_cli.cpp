@@ -29,8 +29,11 @@ const char* trace_usage() {
   granum trace --data DATA.csv --factors A,B --response COL[,COL2,...] [--model quadratic]
                --candidates A3,B3,A2B,AB2,tan_deg,log,sqrt,boxcox,drift,covariate:NAME
                [--replicates all|mean] [--run-order COL] [--run-id COL] [--covariates COL,...]
-               [--alpha 0.05] --json OUT.json [--report OUT.md] [--plot OUT.svg] [--title TEXT]
+               [--alpha 0.05] [--noise-sd SD] --json OUT.json [--report OUT.md] [--plot OUT.svg] [--title TEXT]
       --run-id names a seed / run-id column: observations sharing it are sub-samples of one run (averaged).
+      --noise-sd declares the sd of one observation's noise (known from repeatability runs): the pure error is
+      tested against it, since an effect that changes from run to run (drift, a condition of the run) inflates
+      the pure error and hides from the lack-of-fit test.
       several --response columns are wide replicates: 'all' (default) makes every value one observation
       (long form); 'mean' fits one row mean per row (when the columns are sub-samples of one run).
   granum trace TRACE.toml [--jobs N] [--threads N]
@@ -62,7 +65,8 @@ void write_text(const std::string& path, const std::string& content) {
 
 TraceSpec parse_cli(const std::vector<std::string>& args) {
   static const std::vector<std::string> valued = {"data", "factors", "response", "model", "candidates", "replicates",
-                                                  "run-order", "run-id", "covariates", "alpha", "json", "report", "plot", "title"};
+                                                  "run-order", "run-id", "covariates", "alpha", "noise-sd", "json", "report", "plot",
+                                                  "title"};
   std::map<std::string, std::string> opt;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& s = args[i];
@@ -105,6 +109,10 @@ TraceSpec parse_cli(const std::vector<std::string>& args) {
     if (!io::parse_double(opt["alpha"], s.alpha) || !(s.alpha > 0 && s.alpha < 1))
       throw UsageError(fmt::format("--alpha: '{}' is not a number in (0, 1)", opt["alpha"]));
   }
+  if (opt.count("noise-sd")) {
+    if (!io::parse_double(opt["noise-sd"], s.noise_sd) || !std::isfinite(s.noise_sd) || !(s.noise_sd > 0))
+      throw UsageError(fmt::format("--noise-sd: '{}' is not a positive number", opt["noise-sd"]));
+  }
   if (opt.count("report")) s.report = opt["report"];
   if (opt.count("plot")) s.plot = opt["plot"];
   s.title = opt.count("title") ? opt["title"] : "Trace of " + s.data.path.filename().string();
@@ -132,10 +140,12 @@ void run_trace_spec(const TraceSpec& spec) {
   if (candidates.empty()) throw std::invalid_argument("no candidates given");
   TraceOptions o;
   o.alpha = spec.alpha;
+  o.noise_sd = spec.noise_sd;
   const TraceResult r = run_trace(data, model, candidates, o);
   nlohmann::json j = trace_to_json(r);
   j["data"] = {{"path", spec.data_as_written.empty() ? spec.data.path.string() : spec.data_as_written}, {"responses", spec.data.responses},
-               {"replicates", spec.data.replicates == ReplicateMode::All ? "all" : "mean"}, {"model", spec.model}};
+               {"replicates", spec.data.replicates == ReplicateMode::All ? "all" : "mean"}, {"model", spec.model},
+               {"noise_sd", io::finite_or_null(spec.noise_sd)}};
   if (!spec.json.empty()) {
     if (fs::path(spec.json).has_parent_path()) fs::create_directories(fs::path(spec.json).parent_path());
     io::write_json(spec.json, j);

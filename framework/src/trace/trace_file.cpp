@@ -9,10 +9,12 @@
 //   run_id = "seed"                # optional: observations sharing it are sub-samples of one run
 //   covariates = ["T"]             # optional
 //   alpha = 0.05                   # optional
+//   noise_sd = 0.5                 # optional: declared sd of one observation's noise
 //   [output]
 //   json = "trace.json"            # required; report, plot optional; relative to this file
 //   [[candidates]]
 //   name = "A3"
+#include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
@@ -99,6 +101,11 @@ TraceSpec read_trace_file(const std::string& path) {
     if (!a->is_number()) fail(path, a->source(), "alpha must be a number");
     s.alpha = a->value<double>().value_or(0.05);
     if (!(s.alpha > 0 && s.alpha < 1)) fail(path, a->source(), "alpha must lie in (0, 1)");
+  }
+  if (const toml::node* a = model->get("noise_sd")) {
+    if (!a->is_number()) fail(path, a->source(), "noise_sd must be a number");
+    s.noise_sd = a->value<double>().value_or(0.0);
+    if (!std::isfinite(s.noise_sd) || !(s.noise_sd > 0)) fail(path, a->source(), "noise_sd must be a positive number");
   }
   s.title = get_string(path, *model, "title", false, mr);
   if (s.title.empty()) s.title = "Trace of " + fs::path(path).filename().string();

@@ -34,6 +34,12 @@ VariantFit fit_form(const ModelForm& f, const Eigen::VectorXd& y, const std::vec
 // loses rank (its left-out condition is then predicted as NaN).
 Eigen::VectorXd loo_condition_predictions(const ModelForm& f, const TraceData& d, bool& estimable);
 
+// Conditions whose level of every factor lies within the range of the other conditions' levels: leaving one out
+// and predicting it is an interpolation. A CCD's axial points are not (their level is beyond all the others').
+std::vector<bool> interpolated_conditions(const TraceData& d);
+// sqrt(mean of residual^2) over the observations of the flagged conditions (all observations when none is flagged).
+double rmse_over(const TraceData& d, const Eigen::VectorXd& residual, const std::vector<bool>& conditions);
+
 // Error summary of a fitted form (fit over all rows, with `t` its transform).
 ErrorSummary error_summary(const ModelForm& f, const TraceData& d, const VariantFit& fit, const Transform& t);
 

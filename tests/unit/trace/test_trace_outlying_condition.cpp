@@ -97,8 +97,9 @@ TEST_CASE("a bad axial run: an effect fitted to it comes with the run to re-run"
   // Shift +4 on the 4 observations of the axial run (+2, 0). On a 13-run CCD a cubic or quartic term in A rests on
   // that one axial condition, and so does a bad run there: with the candidate on, the condition is no longer
   // testable (its prediction from the other conditions is an extrapolation), so the data cannot refuse the term.
-  // Whenever a term is added, the report must say that its evidence rests on the outlying condition and name it to
-  // be re-run (every time; seen 29 added, 33 without the condition test and then without a warning). When nothing
+  // Whenever a term is added, the report must name the outlying condition to be re-run, saying whether its evidence
+  // rests on it (every time; seen 77 added, of which 1 whose evidence holds without it; 33 without the condition
+  // test and then without a warning). When nothing
   // is added the run is named as outlying in >= 80 % of those sets (seen 70 of 71).
   const int seeds = 100;
   TraceOptions off;
@@ -111,7 +112,8 @@ TEST_CASE("a bad axial run: an effect fitted to it comes with the run to re-run"
     if (r.added) {
       ++added;
       flagged_rest += std::any_of(r.warnings.begin(), r.warnings.end(), [](const std::string& w) {
-        return w.find("rests on the condition A = 0.6, B = 0.3") != std::string::npos && w.find("re-run") != std::string::npos;
+        // "rests on the condition ...", or, when the evidence holds without it, "the condition ... is outlying".
+        return w.find("condition A = 0.6, B = 0.3") != std::string::npos && w.find("re-run") != std::string::npos;
       });
     } else {
       ++not_added;

@@ -63,17 +63,19 @@ TEST_CASE("Table 7: lack of fit as in Table 9, and the trace improves out-of-sam
   CHECK(r.residual.df_lack_of_fit == 3);
   CHECK(r.residual.df_pure_error == 4);
   CHECK(r.significant);
-  // What the trace finds (examples/paper/trace/README.md): tan(AOR) is what the quadratic lacks. Robust facts:
-  // tan_deg ranks first by a clear BIC margin, the data's strength interval contains the named value 1 (tan
-  // exactly), and the added tan model predicts left-out design points better.
+  // What the trace finds (examples/paper/trace/README.md): tan(AOR) fits what the quadratic lacks. tan_deg ranks
+  // first by a clear BIC margin, the data's strength interval contains the named value 1 (tan exactly), and the tan
+  // model predicts left-out design points better. It is not added: on these 13 run means (6 residual df) its
+  // likelihood ratio, calibrated like a nested F test, gives p = 0.0063, and with tan on the 5 centre runs are
+  // outlying as a whole; without them p = 0.058. The trace names the condition to check instead.
   REQUIRE(r.candidates.front().evaluated);
   CHECK(r.candidates.front().candidate.name == "tan_deg");
   CHECK(r.candidates.front().named_value_in_ci);
-  REQUIRE(r.added);
-  CHECK(*r.added == "tan_deg");
-  CHECK(r.error_after.loo_rmse < r.error_before.loo_rmse);
-  CHECK(r.error_after.rmse < r.error_before.rmse);
-  CHECK(r.error_after.pred_r2 > r.error_before.pred_r2);
+  CHECK(r.candidates.front().loo_rmse < r.error_before.loo_rmse);
+  CHECK(r.candidates.front().tried);
+  CHECK(r.candidates.front().refusal.find("only through the condition A = 0.3, B = 0.3") != std::string::npos);
+  CHECK_FALSE(r.added);
+  CHECK(r.error_after.loo_rmse == r.error_before.loo_rmse);
 }
 
 TEST_CASE("Table 8: lack of fit as in Table 10, and the trace improves out-of-sample error", "[trace][paper]") {

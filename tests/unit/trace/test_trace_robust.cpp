@@ -300,7 +300,7 @@ TEST_CASE("every robustness result is in trace.json and the Markdown report", "[
   for (const auto& e : j["ranking"])
     for (const char* k : {"screen", "p_holm", "vif", "max_cos_declared"}) CHECK(e.contains(k));
   const std::string md = trace_to_markdown(r);
-  for (const char* k : {"Pseudo-replication", "Heteroscedasticity", "Outlying runs", "p Holm"})
+  for (const char* k : {"Pseudo-replication", "Heteroscedasticity", "Outlying runs", "p adj."})
     CHECK(md.find(k) != std::string::npos);
   if (r.unexplained.present) CHECK(md.find("Unexplained discrepancy") != std::string::npos);
 }

@@ -3,6 +3,7 @@
 // Plus the negative control (no hidden effect, 100 seeds) and the confounded control.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "granum/study/response_surface.hpp"
@@ -31,17 +32,22 @@ const CandidateResult& find(const TraceResult& r, const std::string& name) {
 // and is not a failure: demanding coverage on every seed would demand intervals wider than 95 %.
 namespace {
 struct Tally {
-  int seeds = 0, flagged = 0, first = 0, added = 0, covered = 0, rmse_ok = 0, loo_better = 0;
+  int seeds = 0, flagged = 0, first = 0, added = 0, any_added = 0, covered = 0, rmse_ok = 0, loo_better = 0;
+  int other = 0, other_named = 0;  // another candidate added; of those, reported not separable from the hidden one
 };
 
 void check_tally(const Tally& t, int min_added = 38) {
   WARN("seeds " << t.seeds << " flagged " << t.flagged << " ranked first " << t.first << " added " << t.added
+                << " (any candidate " << t.any_added << ")"
                 << " covered " << t.covered << " rmse ok " << t.rmse_ok << " loo better " << t.loo_better);
   CHECK(t.flagged >= 38);
   CHECK(t.first >= 38);
   CHECK(t.added >= min_added);
   CHECK(t.rmse_ok == t.added);
   CHECK(t.loo_better == t.added);
+  // When the hidden effect is refused (e.g. a named value outside its interval) the next candidate in rank order
+  // may be added; it must then be reported as not separable from the hidden one.
+  CHECK(t.other_named == t.other);
   CHECK(t.covered >= 34);
 }
 
@@ -49,11 +55,18 @@ void tally(Tally& t, const TraceResult& r, const std::string& name, double truth
   ++t.seeds;
   t.flagged += r.significant && r.residual.p_value < 0.05;
   t.first += r.candidates.front().evaluated && r.candidates.front().candidate.name == name;
-  t.added += r.added && *r.added == name && r.attribution == "unique";
+  const bool hidden = r.added && *r.added == name && r.attribution == "unique";
+  t.added += hidden;
+  t.any_added += r.added.has_value();
+  if (r.added && *r.added != name) {
+    ++t.other;
+    t.other_named += r.attribution == "not_separable" &&
+                     std::find(r.alternatives.begin(), r.alternatives.end(), name) != r.alternatives.end();
+  }
   const auto& c = find(r, name);
   t.covered += c.evaluated && c.ci_low <= truth && truth <= c.ci_high;
-  t.rmse_ok += r.added && r.error_after.rmse <= 1.5 * noise_sd;
-  t.loo_better += r.added && r.error_after.loo_rmse < r.error_before.loo_rmse && r.error_after.rmse < r.error_before.rmse;
+  t.rmse_ok += hidden && r.error_after.rmse <= 1.5 * noise_sd;
+  t.loo_better += hidden && r.error_after.loo_rmse < r.error_before.loo_rmse && r.error_after.rmse < r.error_before.rmse;
 }
 }  // namespace
 
@@ -89,8 +102,10 @@ TEST_CASE("hidden tan transform is found and its strength recovered", "[trace][s
     if (find(r, "tan_deg").evaluated) CHECK(find(r, "tan_deg").ci_method == "profile");
   }
   // A named transform is added only when its interval contains the named value, which a correct 95 % interval
-  // misses in ~5 % of seeds: the bound on additions is therefore the coverage bound (34 of 40).
-  check_tally(t, 34);
+  // misses in ~5 % of seeds (the coverage bound, 34 of 40), and not when its evidence rests on one outlying
+  // condition inside the design (here the top corner, where tan bends the response most: 2 of 40 seeds), which is
+  // also what a bad run there looks like. Bound 32 of 40; seen 33.
+  check_tally(t, 32);
 }
 
 TEST_CASE("hidden run-order drift is found with a run-order column", "[trace][synthetic]") {

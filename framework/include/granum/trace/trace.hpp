@@ -23,6 +23,10 @@ struct TraceOptions {
   // Robustness ("a trace that does not fool itself"; docs/trace.md).
   int confirm_max = 12;                // joint refits for at most this many candidates, best score statistic first
   bool influence_check = true;         // the evidence must survive deleting the most influential run (Cook's D)
+  // The candidate must lower the leave-one-condition-out RMSE over the conditions whose prediction from the others
+  // is an interpolation (false: over all conditions). On a CCD, leaving out an axial point makes a cubic term in
+  // that factor pass exactly through the remaining levels: that fold measures the design's reach, not the candidate.
+  bool loo_interpolated = true;
   // Each condition mean is tested against the model fitted without it (a whole run gone wrong moves the mean, not
   // the spread); a candidate must survive deleting a condition that stays outlying in its model.
   bool condition_outliers = true;
@@ -31,6 +35,14 @@ struct TraceOptions {
   double pseudo_alpha = 0.01;          // level of the within-run vs between-run spread test
   bool fit_weights = true;             // heteroscedastic noise: gate on the weighted lack-of-fit test
   int discrepancy_conditions = 3;      // conditions listed as "where" in an unexplained discrepancy
+  // Declared sd of one observation's noise (NaN: none). The pure error is tested against it: an effect that varies
+  // between the replicates of one condition (run-order drift, a covariate measured per run) inflates the pure error
+  // and so hides from the lack-of-fit test, but not from a known noise level.
+  double noise_sd = std::numeric_limits<double>::quiet_NaN();
+  // Screen candidates only when the lack-of-fit test is significant. Off: the candidates' own tests, corrected for
+  // the family, control the false-positive rate without it, and a gate in front of them costs power (a 1-df effect
+  // is clearer to its own test than to the omnibus test, and drift or a covariate inflates the pure error).
+  bool lack_of_fit_gate = false;
 };
 
 // Lack-of-fit F test of a fit against pure error: the saturated model (one mean per condition, plus the same
@@ -78,15 +90,24 @@ struct CandidateResult {
   double statistic = 0, p_value = 1;
   double df1 = 1, df2 = 0;             // of the F test
   double loo_rmse = 0;                 // leave-one-condition-out RMSE with this candidate on
+  double loo_rmse_interpolated = 0;    // the same over the conditions whose prediction is an interpolation
   bool loo_estimable = true;
   // Screen: score (Lagrange-multiplier) test from the declared fit alone, chi2 with 1 df; Holm over the family.
   bool screened = false;               // a score statistic could be computed
   double score_statistic = 0, score_p = 1, score_p_holm = 1;
+  double score_information = 0;        // transforms: observed information of the strength at its off value
   double p_holm = 1;                   // Holm-adjusted p of the confirming test (joint refit) over the family
   // Confounding with the declared terms (linear candidates only; NaN for transforms).
   double vif = 0;                      // 1/(1 - R^2) of the candidate column on the declared columns
   double max_cos_declared = 0;         // largest |cos| of the centred candidate column with a declared term
   std::string closest_declared;        // that term
+  // Aliases on this design: candidates whose signatures are the same vector up to scale (A3 and AB2 on a CCD once
+  // the quadratic is fitted). They are one hypothesis on these data: one member of the multiplicity family.
+  int alias_group = -1;                // index into TraceResult::alias_groups; -1 when not screened
+  std::vector<std::string> aliases;    // the other members of its group
+  // Step 4 tries the ranked candidates in order until one passes every check.
+  bool tried = false;
+  std::string refusal;                 // why it was not added (empty when added or not tried)
 };
 
 // A candidate or declared covariate confounded with the declared model (VIF >= limit or near-collinear with a
@@ -166,6 +187,19 @@ struct Heteroscedasticity {
   std::string message;
 };
 
+// The pure error against a declared noise sd: chi2 = SS_PE / sigma^2 on df_PE degrees of freedom.
+struct NoiseCheck {
+  bool checked = false;                // a noise sd was declared and the pure error has df > 0
+  double declared_sd = std::numeric_limits<double>::quiet_NaN();
+  double sd = std::numeric_limits<double>::quiet_NaN();  // pure-error sd of the data (original scale)
+  double df = 0, chi2 = 0;
+  double p_value = 1;                  // P(chi2_df >= chi2): the pure error exceeds the declared noise
+  double p_below = 1;                  // P(chi2_df <= chi2): it is smaller than the declared noise
+  bool exceeds = false;                // p_value < alpha
+  bool below = false;                  // p_below < alpha
+  std::string message;
+};
+
 struct DiscrepancyLocation {
   int condition = -1;
   Eigen::VectorXd x;                   // actual factor values
@@ -216,6 +250,10 @@ struct TraceResult {
   std::vector<NotSeparable> not_separable;
   std::vector<Confounding> confounded;  // linear candidates and declared covariates confounded with the declared terms
   int screened = 0, refitted = 0;      // candidates screened by the score test; confirmed by a joint refit
+  int family = 0;                      // members of the multiplicity family: alias groups of screened candidates
+  std::vector<std::vector<std::string>> alias_groups;  // every group, singletons included (alias_group indexes it)
+  NoiseCheck noise;                    // the pure error against the declared noise sd (before anything is added)
+  NoiseCheck noise_after;              // the same for the final model (drift or covariate in its saturated model)
   PseudoReplication pseudo_replication;
   Heteroscedasticity heteroscedasticity;
   InfluenceCheck influence;
