@@ -69,7 +69,10 @@ fi
 # detect_leaks stays ON. The plugin libraries are dlopen'ed once and cached for the life of the process by design
 # (docs/architecture.md, "Lifetime"); LeakSanitizer counts them as reachable, not as leaks.
 # Child processes (the granum CLI spawned by the integration tests) inherit these options.
-export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1}
+# detect_stack_use_after_return stays at its default (off): its fake stacks made every call of the suite slower
+# and CI has 20 minutes; the compilers warn of the common case (returning the address of a local: an error in the
+# -Werror Release build), and `ASAN_OPTIONS=detect_stack_use_after_return=1 scripts/sanitize.sh` runs the full check.
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1:check_initialization_order=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 # The slow simulation and Monte Carlo tests (tests/reduced_size.hpp: the small wheat drum, the kill -9 checkpoint
 # test, the simulation-backed trace, the joint posterior, the trace's robustness rates, posterior coverage) run at a

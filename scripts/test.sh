@@ -3,7 +3,8 @@
 #   1. Release build with -Wall -Wextra -Wpedantic -Werror (a unity build; GRANUM_TEST_UNITY=OFF: file by file), the
 #      whole test suite;
 #   2. the whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer (scripts/sanitize.sh, build-asan);
-#   3. the libFuzzer targets for the scenario loader and the STL/CSV readers, 20 s each (scripts/fuzz.sh).
+#   3. the libFuzzer targets for the scenario loader and the STL/CSV readers, 10 s each from their seed corpus
+#      (scripts/fuzz.sh; longer campaigns: GRANUM_FUZZ_SECONDS=300 scripts/fuzz.sh).
 #   GRANUM_TEST_SANITIZE=0 scripts/test.sh   skips step 2;  GRANUM_TEST_FUZZ=0 skips step 3
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -27,7 +28,7 @@ if [ "${GRANUM_TEST_FUZZ:-1}" != 0 ]; then
     t=$(date +%s)
     # the fuzz targets were built with the sanitizer pass (one instrumented build); without it, fuzz.sh builds them
     if [ "${GRANUM_TEST_SANITIZE:-1}" != 0 ]; then export GRANUM_FUZZ_BUILD_DIR=build-asan GRANUM_FUZZ_NO_BUILD=1; fi
-    GRANUM_FUZZ_SECONDS=${GRANUM_FUZZ_SECONDS:-20} scripts/fuzz.sh
+    GRANUM_FUZZ_SECONDS=${GRANUM_FUZZ_SECONDS:-10} scripts/fuzz.sh
     echo "test.sh: fuzzing: $(( $(date +%s) - t )) s"
   else
     echo "test.sh: clang++-14 not installed: fuzzing skipped"

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Collects the full-scale validation runs (run_point.sh) into validation.csv and validation.md: Granum's AOR with
-its interval over the run's four pictures, the paper's EDEM result at the same point (Table 7: mean of its four
-columns, and their range) and the measured 90 deg target; the commit and the wall time of each run.
+its interval over the run's four pictures, the paper's EDEM result at the same point (Table 7 for the vertical
+drum over A, B; Table 8 for the tilted one over D, E: the mean of its four columns, and their range); the commit
+and the wall time of each run.
 
   collect.py RUNS_DIR [RUNS_DIR ...]     (each a run folder of run_point.sh)
 """
@@ -9,7 +10,9 @@ import csv, json, math, os, subprocess, sys
 
 here = os.path.dirname(os.path.abspath(__file__))
 root = os.path.abspath(os.path.join(here, "../../.."))
-t7 = {(float(r["A"]), float(r["B"])): r for r in csv.DictReader(open(os.path.join(root, "share/data/paper/table7_ccd_particle_particle.csv")))}
+paper = os.path.join(root, "share/data/paper")
+t7 = {(float(r["A"]), float(r["B"])): r for r in csv.DictReader(open(os.path.join(paper, "table7_ccd_particle_particle.csv")))}
+t8 = {(float(r["D"]), float(r["E"])): r for r in csv.DictReader(open(os.path.join(paper, "table8_ccd_particle_material.csv")))}
 T975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571}
 rows = []
 for run in sys.argv[1:]:
@@ -20,6 +23,9 @@ for run in sys.argv[1:]:
         m = re.search(r'^\[' + re.escape(section) + r'\]\n((?:[^\[].*\n)*)', sc, re.M)
         m2 = re.search(r'^' + key + r' = (.*)$', m.group(1), re.M)
         return float(m2.group(1))
+    angle = value('walls.drum', 'plate_angle_deg')
+    D = value('interactions.wheat-steel', 'static_friction')
+    E = value('interactions.wheat-steel', 'rolling_friction')
     A = value('interactions.wheat-wheat', 'static_friction')
     B = value('interactions.wheat-wheat', 'rolling_friction')
     G = value('materials.wheat', 'shear_modulus')
@@ -28,9 +34,10 @@ for run in sys.argv[1:]:
     n = len(samples); m = sum(samples) / n
     sd = math.sqrt(sum((x - m) ** 2 for x in samples) / (n - 1)) if n > 1 else float("nan")
     h = T975.get(n - 1, 2.0) * sd / math.sqrt(n) if n > 1 else float("nan")
-    edem = t7.get((round(A, 2), round(B, 2)))
+    tilted = abs(angle - 45) < 1e-9
+    edem = t8.get((round(D, 2), round(E, 2))) if tilted else t7.get((round(A, 2), round(B, 2)))
     ecols = [float(edem[f"rep{k}_deg"]) for k in range(1, 5)] if edem else []
-    rows.append({"A": A, "B": B, "G_Pa": G, "granum_aor_deg": round(m, 2), "granum_ci95_lo": round(m - h, 2),
+    rows.append({"plate_angle_deg": angle, "A": A, "B": B, "D": D, "E": E, "G_Pa": G, "granum_aor_deg": round(m, 2), "granum_ci95_lo": round(m - h, 2),
                  "granum_ci95_hi": round(m + h, 2), "samples": n, "steady_at_s": round(r.get("aor.steady_at_s", float("nan")), 2),
                  "edem_aor_deg": float(edem["average_deg"]) if edem else None,
                  "edem_min_deg": min(ecols) if ecols else None, "edem_max_deg": max(ecols) if ecols else None,
@@ -40,11 +47,11 @@ for run in sys.argv[1:]:
                  "commit": res["provenance"]["git_commit"], "run": os.path.basename(os.path.normpath(run))})
 with open(os.path.join(here, "validation.csv"), "w", newline="") as f:
     w = csv.DictWriter(f, fieldnames=list(rows[0].keys())); w.writeheader(); w.writerows(rows)
-lines = ["| A | B | wheat G (Pa) | Granum AOR (°), 95 % interval of its 4 pictures | EDEM, Table 7 (°): mean [range of 4] | Granum − EDEM (°) | steady after (s) | simulated (s) | wall (s, threads) |",
-         "|---|---|---|---|---|---|---|---|---|"]
+lines = ["| drum | A | B | D | E | wheat G (Pa) | Granum AOR (°), 95 % interval of its 4 pictures | EDEM (°), Table 7 at 90°, 8 at 45°: mean [range of 4] | Granum − EDEM (°) | steady after (s) | simulated (s) | wall (s, threads) |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|"]
 for r in rows:
-    e = f"{r['edem_aor_deg']:.2f} [{r['edem_min_deg']:.2f}–{r['edem_max_deg']:.2f}]" if r["edem_aor_deg"] is not None else "not a Table 7 point"
+    e = f"{r['edem_aor_deg']:.2f} [{r['edem_min_deg']:.2f}–{r['edem_max_deg']:.2f}]" if r["edem_aor_deg"] is not None else "not a CCD point"
     d = f"{r['difference_deg']:+.2f}" if r["difference_deg"] is not None else "–"
-    lines.append(f"| {r['A']:.2f} | {r['B']:.2f} | {r['G_Pa']:.3g} | {r['granum_aor_deg']:.2f} ({r['granum_ci95_lo']:.2f}–{r['granum_ci95_hi']:.2f}) | {e} | {d} | {r['steady_at_s']} | {r['simulated_s']} | {r['wall_s']} ({r['threads']}) |")
+    lines.append(f"| {r['plate_angle_deg']:.0f}° | {r['A']:.2f} | {r['B']:.2f} | {r['D']:.2f} | {r['E']:.2f} | {r['G_Pa']:.3g} | {r['granum_aor_deg']:.2f} ({r['granum_ci95_lo']:.2f}–{r['granum_ci95_hi']:.2f}) | {e} | {d} | {r['steady_at_s']} | {r['simulated_s']} | {r['wall_s']} ({r['threads']}) |")
 open(os.path.join(here, "validation.md"), "w").write("\n".join(lines) + "\n")
 print("\n".join(lines))
