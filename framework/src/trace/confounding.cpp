@@ -19,14 +19,11 @@
 
 namespace granum::trace::detail {
 
-namespace {
-
 std::string point_text(const std::vector<std::string>& f, const Eigen::VectorXd& x) {
   std::string s;
   for (std::size_t i = 0; i < f.size(); ++i) s += fmt::format("{}{} = {:g}", i ? ", " : "", f[i], x(static_cast<long>(i)));
   return s;
 }
-}  // namespace
 
 void collinearity(CandidateResult& r, const SurrogateModel& m, const TraceData& d) {
   r.vif = r.max_cos_declared = kNaN;

@@ -15,27 +15,27 @@ namespace granum::trace {
 using nlohmann::json;
 
 namespace {
-json num(double v) { return io::finite_or_null(v); }
+json json_number(double v) { return io::finite_or_null(v); }
 
 json test_json(const SimResidualTest& t) {
-  return {{"testable", t.testable}, {"significant", t.significant}, {"basis", t.basis}, {"chi2", num(t.chi2)},
-          {"df1", t.df1}, {"df2", num(t.df2)}, {"f", num(t.f)}, {"p_value", num(t.p_value)}, {"message", t.message}};
+  return {{"testable", t.testable}, {"significant", t.significant}, {"basis", t.basis}, {"chi2", json_number(t.chi2)},
+          {"df1", t.df1}, {"df2", json_number(t.df2)}, {"f", json_number(t.f)}, {"p_value", json_number(t.p_value)}, {"message", t.message}};
 }
 
 json error_json(const SimError& e) {
-  return {{"rmse", num(e.rmse)}, {"loo_rmse", num(e.loo_rmse)}, {"max_abs", num(e.max_abs)},
-          {"pure_error_sd", num(e.pure_error_sd)}, {"pure_error_relative", num(e.relative)},
+  return {{"rmse", json_number(e.rmse)}, {"loo_rmse", json_number(e.loo_rmse)}, {"max_abs", json_number(e.max_abs)},
+          {"pure_error_sd", json_number(e.pure_error_sd)}, {"pure_error_relative", json_number(e.relative)},
           {"loo_estimable", e.loo_estimable}, {"basis", e.basis}};
 }
 
 json params_json(const std::vector<std::string>& names, const std::vector<double>& v) {
   json j = json::object();
-  for (std::size_t k = 0; k < names.size() && k < v.size(); ++k) j[names[k]] = num(v[k]);
+  for (std::size_t k = 0; k < names.size() && k < v.size(); ++k) j[names[k]] = json_number(v[k]);
   return j;
 }
 
 std::string f3(double v) { return std::isfinite(v) ? fmt::format("{:.3f}", v) : std::string("–"); }
-std::string g4(double v) { return std::isfinite(v) ? fmt::format("{:.4g}", v) : std::string("–"); }
+std::string g4_or_dash(double v) { return std::isfinite(v) ? fmt::format("{:.4g}", v) : std::string("–"); }
 }  // namespace
 
 json sim_trace_to_json(const SimTraceResult& r) {
@@ -45,8 +45,8 @@ json sim_trace_to_json(const SimTraceResult& r) {
   j["parameters"] = r.parameter_names;
   j["n_observations"] = r.observations;
   j["n_conditions"] = r.measured_conditions;
-  j["noise"] = {{"pure_error_sd", num(r.pure_error_sd)}, {"df_pure_error", r.df_pure_error},
-                {"model_noise_sd", num(r.model_noise_sd)}, {"df_model_noise", r.df_model_noise},
+  j["noise"] = {{"pure_error_sd", json_number(r.pure_error_sd)}, {"df_pure_error", r.df_pure_error},
+                {"model_noise_sd", json_number(r.model_noise_sd)}, {"df_model_noise", r.df_model_noise},
                 {"runs_per_mean", r.replicates}};
   j["calibration"] = {{"start", params_json(r.parameter_names, r.theta_start)},
                       {"before", params_json(r.parameter_names, r.theta_before)},
@@ -60,17 +60,17 @@ json sim_trace_to_json(const SimTraceResult& r) {
     json e = {{"name", c.name}, {"status", c.status}, {"evaluated", c.evaluated}};
     if (c.evaluated) {
       e["rank"] = c.rank;
-      e["delta_bic"] = num(c.delta_bic);
-      e["delta_aic"] = num(c.delta_aic);
-      e["f"] = num(c.f);
-      e["p_value"] = num(c.p_value);
-      e["p_holm"] = num(c.p_holm);
-      e["strength"] = num(c.strength);
-      e["strength_se"] = num(c.strength_se);
-      e["strength_ci"] = {num(c.ci_low), num(c.ci_high)};
-      e["match"] = num(c.match);
-      e["loo_rmse"] = num(c.loo_rmse);
-      e["vif"] = num(c.vif);
+      e["delta_bic"] = json_number(c.delta_bic);
+      e["delta_aic"] = json_number(c.delta_aic);
+      e["f"] = json_number(c.f);
+      e["p_value"] = json_number(c.p_value);
+      e["p_holm"] = json_number(c.p_holm);
+      e["strength"] = json_number(c.strength);
+      e["strength_se"] = json_number(c.strength_se);
+      e["strength_ci"] = {json_number(c.ci_low), json_number(c.ci_high)};
+      e["match"] = json_number(c.match);
+      e["loo_rmse"] = json_number(c.loo_rmse);
+      e["vif"] = json_number(c.vif);
       e["closest_parameter"] = c.closest_parameter;
       e["parameters"] = params_json(r.parameter_names, c.parameters);
     }
@@ -79,13 +79,13 @@ json sim_trace_to_json(const SimTraceResult& r) {
   j["ranking"] = ranking;
   json pairs = json::array();
   for (const auto& p : r.not_separable)
-    pairs.push_back({{"a", p.a}, {"b", p.b}, {"cos", num(p.cos)}, {"separating_condition", p.separating_condition},
-                     {"separation", num(p.separation)}, {"separation_z", num(p.separation_z)},
+    pairs.push_back({{"a", p.a}, {"b", p.b}, {"cos", json_number(p.cos)}, {"separating_condition", p.separating_condition},
+                     {"separation", json_number(p.separation)}, {"separation_z", json_number(p.separation_z)},
                      {"separated_by_measured", p.separated_by_measured}, {"advice", p.advice}});
   j["not_separable"] = pairs;
   j["added"] = r.added ? json(*r.added) : json(nullptr);
   j["confirmed"] = r.confirmed;
-  if (r.added) j["added_strength"] = {{"value", num(r.added_strength)}, {"ci", {num(r.added_ci_low), num(r.added_ci_high)}}};
+  if (r.added) j["added_strength"] = {{"value", json_number(r.added_strength)}, {"ci", {json_number(r.added_ci_low), json_number(r.added_ci_high)}}};
   j["error_before"] = error_json(r.error_before);
   j["error_after"] = error_json(r.error_after);
   j["error_before_linearised"] = error_json(r.error_before_linearised);
@@ -93,10 +93,10 @@ json sim_trace_to_json(const SimTraceResult& r) {
   json pc = json::array();
   for (const auto& c : r.conditions) {
     json e = {{"condition", c.label}, {"values", c.values}, {"measured", c.measured}, {"n", c.n},
-              {"mean", num(c.mean)}, {"sd", num(c.sd)}, {"model_start", num(c.model_base)},
-              {"predicted_before", num(c.sim_before)}, {"predicted_after", num(c.sim_after)},
-              {"linearised_before", num(c.pred_before)}, {"linearised_after", num(c.pred_after)},
-              {"residual_before", num(c.mean - c.sim_before)}, {"residual_after", num(c.mean - c.sim_after)},
+              {"mean", json_number(c.mean)}, {"sd", json_number(c.sd)}, {"model_start", json_number(c.model_base)},
+              {"predicted_before", json_number(c.sim_before)}, {"predicted_after", json_number(c.sim_after)},
+              {"linearised_before", json_number(c.pred_before)}, {"linearised_after", json_number(c.pred_after)},
+              {"residual_before", json_number(c.mean - c.sim_before)}, {"residual_after", json_number(c.mean - c.sim_after)},
               {"jacobian", params_json(r.parameter_names, c.jacobian)}};
     e["signature"] = params_json(r.candidate_names, c.signature);
     pc.push_back(e);
@@ -115,14 +115,14 @@ std::string sim_trace_to_markdown(const SimTraceResult& r, const std::string& ti
   s += fmt::format("Model: simulation-backed, response `{}`; {} measured conditions, {} observations; {} runs per "
                    "simulated mean. Noise: measurement pure-error sd {} (df {}), simulation run-to-run sd {} (df {}). "
                    "Runs: {} in all, {} run now, {} reused; {:.0f} s.\n\n",
-                   r.response, r.measured_conditions, r.observations, r.replicates, g4(r.pure_error_sd),
-                   r.df_pure_error, g4(r.model_noise_sd), r.df_model_noise, r.runs_total, r.runs_now, r.runs_reused,
+                   r.response, r.measured_conditions, r.observations, r.replicates, g4_or_dash(r.pure_error_sd),
+                   r.df_pure_error, g4_or_dash(r.model_noise_sd), r.df_model_noise, r.runs_total, r.runs_now, r.runs_reused,
                    r.wall_time_s);
   for (const auto& n : r.notes) s += "> note: " + n + "\n\n";
   s += "## 1. Calibration of the declared parameters\n\n| parameter | start | calibrated (± se) | with the added effect |\n|---|---|---|---|\n";
   for (std::size_t k = 0; k < r.parameter_names.size(); ++k)
-    s += fmt::format("| {} | {} | {} ± {} | {} |\n", r.parameter_names[k], g4(r.theta_start[k]), g4(r.theta_before[k]),
-                     g4(r.theta_before_se[k]), g4(r.theta_after[k]));
+    s += fmt::format("| {} | {} | {} ± {} | {} |\n", r.parameter_names[k], g4_or_dash(r.theta_start[k]), g4_or_dash(r.theta_before[k]),
+                     g4_or_dash(r.theta_before_se[k]), g4_or_dash(r.theta_after[k]));
   auto test_line = [](const char* what, const SimResidualTest& t) {
     if (!t.testable) return fmt::format("- {}: not testable ({})\n", what, t.message);
     return fmt::format("- {} ({}): χ² = {:.3g} on {} df, F = {:.3g}, denominator df {:.3g}, p = {:.3g} — {}\n", what,
@@ -140,8 +140,8 @@ std::string sim_trace_to_markdown(const SimTraceResult& r, const std::string& ti
   s += "\n## 3. Candidates\n\n| rank | candidate | status | match | ΔBIC | p (Holm) | strength [95 % CI] | LOO RMSE | VIF vs declared |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : r.ranking)
     s += c.evaluated ? fmt::format("| {} | {} | {} | {:.2f} | {:.2f} | {} ({}) | {} [{}, {}] | {} | {} |\n", c.rank, c.name,
-                                   c.status, c.match, c.delta_bic, g4(c.p_value), g4(c.p_holm), g4(c.strength),
-                                   g4(c.ci_low), g4(c.ci_high), g4(c.loo_rmse), g4(c.vif))
+                                   c.status, c.match, c.delta_bic, g4_or_dash(c.p_value), g4_or_dash(c.p_holm), g4_or_dash(c.strength),
+                                   g4_or_dash(c.ci_low), g4_or_dash(c.ci_high), g4_or_dash(c.loo_rmse), g4_or_dash(c.vif))
                      : fmt::format("| – | {} | {} | | | | | | |\n", c.name, c.status);
   if (!r.not_separable.empty()) {
     s += "\nNot separable on these conditions (near-collinear projected signatures):\n\n";
@@ -151,7 +151,7 @@ std::string sim_trace_to_markdown(const SimTraceResult& r, const std::string& ti
   s += "\n## 4. Error before and after\n\n| | RMSE | LOO RMSE | max abs | RMSE / pure-error sd | basis |\n|---|---|---|---|---|---|\n";
   for (const auto& [name, e] : {std::pair<const char*, const SimError&>{"declared (calibrated)", r.error_before},
                                 std::pair<const char*, const SimError&>{r.added ? "declared + added" : "(nothing added)", r.error_after}})
-    s += fmt::format("| {} | {} | {} | {} | {} | {} |\n", name, g4(e.rmse), g4(e.loo_rmse), g4(e.max_abs), g4(e.relative), e.basis);
+    s += fmt::format("| {} | {} | {} | {} | {} | {} |\n", name, g4_or_dash(e.rmse), g4_or_dash(e.loo_rmse), g4_or_dash(e.max_abs), g4_or_dash(e.relative), e.basis);
   s += "\n" + test_line("after", r.residual_after);
   s += "\nLOO RMSE is leave-one-condition-out through the linearised model; the other columns come from the "
        "confirmation runs when the basis says `simulated`.\n";

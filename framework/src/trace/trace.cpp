@@ -27,12 +27,6 @@ constexpr double kAliasCos = 1.0 - 1e-8;
 
 bool is_factor_only(const Candidate& c) { return c.kind == CandidateKind::Term || c.kind == CandidateKind::Transform; }
 
-std::string point_text(const std::vector<std::string>& f, const Eigen::VectorXd& x) {
-  std::string s;
-  for (std::size_t i = 0; i < f.size(); ++i) s += fmt::format("{}{} = {:g}", i ? ", " : "", f[i], x(static_cast<long>(i)));
-  return s;
-}
-
 // When nothing is added: a pure error above the declared noise is an effect no candidate explains.
 std::string noise_sentence(const NoiseCheck& n) {
   if (!n.exceeds) return "";

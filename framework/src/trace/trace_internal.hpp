@@ -52,6 +52,8 @@ void signature(const SurrogateModel& m, const TraceData& d, const Candidate& c, 
                Eigen::VectorXd& at_obs, Eigen::VectorXd& at_new);
 
 double correlation(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
+// "A = 0.15, B = 0.36": a design point for reports.
+std::string point_text(const std::vector<std::string>& factors, const Eigen::VectorXd& x);
 
 // Every combination of the levels each factor takes in the data (the candidate points for a separating run).
 Eigen::MatrixXd level_grid(const TraceData& d, int max_points = 4096);
