@@ -11,8 +11,14 @@ import csv, json, math, os, subprocess, sys
 here = os.path.dirname(os.path.abspath(__file__))
 root = os.path.abspath(os.path.join(here, "../../.."))
 paper = os.path.join(root, "share/data/paper")
-t7 = {(float(r["A"]), float(r["B"])): r for r in csv.DictReader(open(os.path.join(paper, "table7_ccd_particle_particle.csv")))}
-t8 = {(float(r["D"]), float(r["E"])): r for r in csv.DictReader(open(os.path.join(paper, "table8_ccd_particle_material.csv")))}
+def by_point(file, x, y):
+    """EDEM's runs at each design point: the centre point has five (each the mean of four drums)."""
+    out = {}
+    for r in csv.DictReader(open(os.path.join(paper, file))):
+        out.setdefault((float(r[x]), float(r[y])), []).append(r)
+    return out
+t7 = by_point("table7_ccd_particle_particle.csv", "A", "B")
+t8 = by_point("table8_ccd_particle_material.csv", "D", "E")
 T975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571}
 rows = []
 for run in sys.argv[1:]:
@@ -36,18 +42,20 @@ for run in sys.argv[1:]:
     h = T975.get(n - 1, 2.0) * sd / math.sqrt(n) if n > 1 else float("nan")
     tilted = abs(angle - 45) < 1e-9
     edem = t8.get((round(D, 2), round(E, 2))) if tilted else t7.get((round(A, 2), round(B, 2)))
-    ecols = [float(edem[f"rep{k}_deg"]) for k in range(1, 5)] if edem else []
+    # the mean over EDEM's runs at the point, and the range of every drum column of those runs
+    ecols = [float(e[f"rep{k}_deg"]) for e in edem for k in range(1, 5)] if edem else []
+    edem_mean = sum(float(e["average_deg"]) for e in edem) / len(edem) if edem else None
     rows.append({"plate_angle_deg": angle, "A": A, "B": B, "D": D, "E": E, "G_Pa": G, "granum_aor_deg": round(m, 2), "granum_ci95_lo": round(m - h, 2),
                  "granum_ci95_hi": round(m + h, 2), "samples": n, "steady_at_s": round(r.get("aor.steady_at_s", float("nan")), 2),
-                 "edem_aor_deg": float(edem["average_deg"]) if edem else None,
+                 "edem_aor_deg": round(edem_mean, 2) if edem else None, "edem_runs": len(edem) if edem else 0,
                  "edem_min_deg": min(ecols) if ecols else None, "edem_max_deg": max(ecols) if ecols else None,
-                 "difference_deg": round(m - float(edem["average_deg"]), 2) if edem else None,
+                 "difference_deg": round(m - edem_mean, 2) if edem else None,
                  "simulated_s": round(res["simulated_time_s"] - res["warm_start"]["bed_time_s"], 3),
                  "wall_s": round(res["wall_time_s"]), "threads": res["provenance"]["threads"],
                  "commit": res["provenance"]["git_commit"], "run": os.path.basename(os.path.normpath(run))})
 with open(os.path.join(here, "validation.csv"), "w", newline="") as f:
     w = csv.DictWriter(f, fieldnames=list(rows[0].keys())); w.writeheader(); w.writerows(rows)
-lines = ["| drum | A | B | D | E | wheat G (Pa) | Granum AOR (°), 95 % interval of its 4 pictures | EDEM (°), Table 7 at 90°, 8 at 45°: mean [range of 4] | Granum − EDEM (°) | steady after (s) | simulated (s) | wall (s, threads) |",
+lines = ["| drum | A | B | D | E | wheat G (Pa) | Granum AOR (°), 95 % interval of its 4 pictures | EDEM (°), Table 7 at 90°, 8 at 45°: mean [range of its drums] | Granum − EDEM (°) | steady after (s) | simulated (s) | wall (s, threads) |",
          "|---|---|---|---|---|---|---|---|---|---|---|---|"]
 for r in rows:
     e = f"{r['edem_aor_deg']:.2f} [{r['edem_min_deg']:.2f}–{r['edem_max_deg']:.2f}]" if r["edem_aor_deg"] is not None else "not a CCD point"
