@@ -11,8 +11,6 @@ namespace granum {
 
 namespace {
 
-inline bool isotropic(const Vec3& I) { return isotropic_inertia(I); }
-
 // q <- exp(w dt) q (world-frame angular velocity: left multiplication).
 // The half angle h = |w| dt / 2 of a DEM step is tiny (|w| dt ~ 1e-4): below h = 1e-2 sin(h)/|w| and cos(h) come
 // from their Taylor series in h^2 (truncation error < h^8 / 362880 ~ 3e-22, i.e. exact to round-off), which needs
@@ -51,7 +49,7 @@ inline bool isotropic(const Vec3& I) { return isotropic_inertia(I); }
 }
 
 [[gnu::always_inline]] inline Vec3 rotate(Quat& q, const Vec3& I, const Vec3& L, Real dt) {
-  if (isotropic(I)) {
+  if (isotropic_inertia(I)) {
     const Vec3 w = L / I.x();
     advance(q, w, dt);
     return w;
@@ -123,7 +121,7 @@ void rotate_range(BodyArrays& b, Real dt, std::size_t begin, std::size_t end) {
     const std::size_t n = std::min(kGroup, end - g);
     if (n == kGroup) {  // a whole group of isotropic bodies: over lanes, kLanes at a time
       bool all_iso = true;
-      for (std::size_t k = 0; k < n; ++k) all_iso = all_iso && isotropic(b.inertia[g + k]);
+      for (std::size_t k = 0; k < n; ++k) all_iso = all_iso && isotropic_inertia(b.inertia[g + k]);
       if (all_iso) {
         std::size_t done = 0;
         while (done < n && rotate_isotropic_lanes(b, dt, g + done)) done += W;
@@ -133,7 +131,7 @@ void rotate_range(BodyArrays& b, Real dt, std::size_t begin, std::size_t end) {
     }
     for (std::size_t k = 0; k < n; ++k) {
       const Vec3& I = b.inertia[g + k];
-      iso[k] = isotropic(I);
+      iso[k] = isotropic_inertia(I);
       if (iso[k]) {
         w[k] = b.L[g + k] / I.x();
       } else {
