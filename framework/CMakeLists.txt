@@ -1,11 +1,6 @@
 # libgranum is built from modules. Each module is a static PIC library over framework/src/<module>/*.cpp so that
 # a unit test (and a developer) can build one module alone; libgranum.so links them all in whole.
 set(GRANUM_INCLUDE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/include")
-execute_process(COMMAND git -C "${CMAKE_SOURCE_DIR}" describe --always --dirty --abbrev=12
-                OUTPUT_VARIABLE GRANUM_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE git_rc)
-if(NOT git_rc EQUAL 0 OR GRANUM_GIT_COMMIT STREQUAL "")
-  set(GRANUM_GIT_COMMIT "unknown")
-endif()
 configure_file(include/granum/version.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/include/granum/version.hpp" @ONLY)
 
 # The plugin SDK (sdk_headers.cmake): an include root of links to those headers alone, remade at each configure so
@@ -57,6 +52,16 @@ granum_module(trace DEPENDS granum_study granum_campaign)  # campaign: the run f
 granum_module(engine DEPENDS granum_geometry granum_analysis granum_output)
 granum_module(scenario DEPENDS granum_engine)
 granum_module(run DEPENDS granum_scenario)
+# The commit stamp of results.json: written at every build (only when it changes), outside the unity batches so
+# that a new commit recompiles this one unit.
+set(build_commit_cpp "${CMAKE_CURRENT_BINARY_DIR}/build_commit.cpp")
+add_custom_target(granum_build_commit
+  COMMAND "${CMAKE_COMMAND}" -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${build_commit_cpp}
+          -P "${CMAKE_SOURCE_DIR}/cmake/WriteBuildCommit.cmake"
+  BYPRODUCTS "${build_commit_cpp}" COMMENT "Stamping the build commit" VERBATIM)
+target_sources(granum_run PRIVATE "${build_commit_cpp}")
+set_source_files_properties("${build_commit_cpp}" PROPERTIES GENERATED TRUE SKIP_UNITY_BUILD_INCLUSION TRUE)
+add_dependencies(granum_run granum_build_commit)
 granum_module(campaign DEPENDS granum_study granum_run)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(granum_engine PUBLIC OpenMP::OpenMP_CXX)

@@ -17,6 +17,7 @@
 #include "granum/engine/build_isa.hpp"
 #include "granum/engine/checkpoint.hpp"
 #include "granum/engine/simulation.hpp"
+#include "granum/run/build_commit.hpp"
 #include "granum/run/farm_child.hpp"
 #include "granum/scenario/builder.hpp"
 #include "granum/scenario/warm_start.hpp"
@@ -200,7 +201,7 @@ RunRecord make_record(const Prepared& p, const RunOptions& opt, const Simulation
   r.bodies = sim.state().bodies.size();
   r.spheres = sim.state().spheres.size();
   r.state_digest = fmt::format("{:016x}", sim.state_digest());
-  r.provenance = {GRANUM_VERSION_STRING, GRANUM_GIT_COMMIT, opt.command_line,
+  r.provenance = {GRANUM_VERSION_STRING, build_commit(), opt.command_line,
                   fmt::format("{:016x}", fnv1a64(p.sc.resolved_toml())), engine_isa(), sim.threads(),
                   static_cast<long long>(p.sc.simulation.integer("seed"))};
   r.restarted_from = opt.restart.string();
