@@ -18,4 +18,6 @@ set(GRANUM_SDK_HEADERS
   granum/geometry/shape_template.hpp granum/geometry/size_classes.hpp granum/geometry/stl.hpp
   granum/geometry/triangle_mesh.hpp
   granum/analysis/angle_of_repose.hpp granum/analysis/mass_check.hpp granum/analysis/regime.hpp
-  granum/output/svg_picture.hpp granum/output/vtk_writer.hpp)
+  granum/output/svg_picture.hpp granum/output/vtk_writer.hpp
+  # data files a plugin reads (body lists, sphere lists)
+  granum/io/csv_table.hpp)

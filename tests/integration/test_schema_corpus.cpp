@@ -145,6 +145,8 @@ const std::map<std::string, std::map<std::string, std::string>>& plugin_hints() 
       // "give exactly one of stiffness and collision_time": the default of both is 0.
       {"contact/linear_coulomb", {{"collision_time", "1.0e-4"}}},
       {"contact/normal/linear_spring_dashpot", {{"collision_time", "1.0e-4"}}},
+      // "give exactly one of bodies and file": one body at the middle of the small drum's axis.
+      {"inserter/list", {{"bodies", "[{ position = [0.0, 0.025, 0.0] }]"}}},
       {"inserter/rain", {{"count", "10"}}},
       {"inserter/random", {{"count", "10"}}},
   };

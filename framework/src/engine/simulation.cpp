@@ -1108,6 +1108,15 @@ Index Simulation::add_body(Index shape, const Vec3& x, const Quat& q, const Vec3
   return id;
 }
 
+void Simulation::set_spin(Index body, const Vec3& omega) {
+  auto& b = p_->st.bodies;
+  if (body < 0 || static_cast<std::size_t>(body) >= b.size()) throw std::out_of_range("set_spin: unknown body");
+  const auto k = static_cast<std::size_t>(body);
+  b.L[k] = body_angular_momentum(b.q[k], b.inertia[k], omega);
+  b.omega[k] = body_omega(b.q[k], b.inertia[k], b.L[k]);
+  p_->forces_valid = false;
+}
+
 bool Simulation::is_free(Index shape, const Vec3& x, const Quat& q) const {
   Impl& m = *p_;
   const ShapeLibraryEntry& e = m.s.shapes.at(static_cast<std::size_t>(shape));

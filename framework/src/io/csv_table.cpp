@@ -15,7 +15,9 @@ namespace granum::io {
 
 CsvError::CsvError(std::string file, std::size_t line, std::size_t column, const std::string& message)
     : std::runtime_error(fmt::format("{}:{}:{}: error: {}", file, line, column, message)),
-      file_(std::move(file)), line_(line), column_(column) {}
+      file_(std::move(file)), line_(line), column_(column), message_(message) {}
+
+CsvError::~CsvError() = default;
 
 namespace {
 

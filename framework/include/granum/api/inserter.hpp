@@ -17,6 +17,8 @@ class GRANUM_API InsertionTarget {
   virtual std::vector<Index> classes_of(const std::string& generator) const = 0;
   // Adds one body; returns its id.
   virtual Index add_body(Index shape, const Vec3& x, const Quat& q, const Vec3& v) = 0;
+  // Sets the spin (world frame, rad/s) of a body added this step; its angular momentum follows from its inertia.
+  virtual void set_spin(Index body, const Vec3& omega) = 0;
   // True when spheres of shape at (x, q) overlap no existing sphere and stay clear of every wall.
   virtual bool is_free(Index shape, const Vec3& x, const Quat& q) const = 0;
 };

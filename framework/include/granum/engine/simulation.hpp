@@ -135,6 +135,7 @@ class GRANUM_API Simulation final : public InsertionTarget {
   const SimView& view() const override;
   std::vector<Index> classes_of(const std::string& generator) const override;
   Index add_body(Index shape, const Vec3& x, const Quat& q, const Vec3& v) override;
+  void set_spin(Index body, const Vec3& omega) override;
   bool is_free(Index shape, const Vec3& x, const Quat& q) const override;
 
   // Runs every inserter once, then settles (steps, time advancing) until the kinetic energy per body is below the

@@ -9,22 +9,27 @@
 #include <string_view>
 #include <vector>
 
+#include "granum/export.hpp"
+
 namespace granum::io {
 
 // Thrown for malformed CSV input and for bad cell access. what() is "file:line:column: error: message".
-class CsvError : public std::runtime_error {
+class GRANUM_API CsvError : public std::runtime_error {
 public:
   CsvError(std::string file, std::size_t line, std::size_t column, const std::string& message);
+  ~CsvError() override;  // key function: typeinfo lives in libgranum, so a plugin can catch it
   const std::string& file() const { return file_; }
   std::size_t line() const { return line_; }      // 1-based line in the file
   std::size_t column() const { return column_; }  // 1-based character column of the cell's first character
+  const std::string& message() const { return message_; }  // without the location
 private:
   std::string file_;
   std::size_t line_;
   std::size_t column_;
+  std::string message_;
 };
 
-class CsvTable {
+class GRANUM_API CsvTable {
 public:
   // Parses `text`; `source` names it in error messages (a path, or "<string>").
   // Accepts ',' separators, RFC 4180 double quotes, CRLF line ends, blank lines (skipped) and '#' comment lines.
