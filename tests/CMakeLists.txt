@@ -45,7 +45,7 @@ foreach(m core io geometry analysis output study trace scenario campaign)
 endforeach()
 # The engine's verification tests drive the shipped contact laws, walls and integrators in-process (published by
 # their plugins: granum_plugin_library()).
-granum_unit_test(engine granum_laws_hertz_mindlin granum_laws_rolling granum_laws_linear_coulomb granum_walls_drum
+granum_unit_test(engine granum_laws_hertz_mindlin granum_laws_rolling granum_laws_linear_coulomb granum_laws_cohesion granum_walls_drum
                  granum_walls_plane granum_walls_stl granum_integrators_euler granum_integrators_velocity_verlet)
 # A unity build (CMAKE_UNITY_BUILD=ON, as CI's scripts use) merges a target's files into a few; the trace tests'
 # files each define their own helpers of the same names (trace(), find()) in anonymous namespaces, which then
