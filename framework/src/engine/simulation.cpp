@@ -1049,6 +1049,7 @@ Simulation::Simulation(SimulationSetup setup) : p_(std::make_unique<Impl>()) {
   }
   m.rng.seed(s.seed);
   m.fill_view();
+  m.view.contacts = [&m] { return m.contact_records(); };  // Impl stays where it is on the heap for the Simulation's life
 }
 
 Simulation::~Simulation() = default;
@@ -1404,8 +1405,10 @@ const std::vector<ShapeLibraryEntry>& Simulation::shapes() const { return p_->s.
 const MaterialTable& Simulation::materials() const { return p_->s.materials; }
 const std::vector<const Wall*>& Simulation::walls() const { return p_->wall_ptrs; }
 
-std::vector<ContactRecord> Simulation::contacts() const {
-  const Impl& m = *p_;
+std::vector<ContactRecord> Simulation::contacts() const { return p_->contact_records(); }
+
+std::vector<ContactRecord> Simulation::Impl::contact_records() const {
+  const Impl& m = *this;
   std::vector<ContactRecord> out;
   const std::size_t h = static_cast<std::size_t>(m.H);
   const auto& sp = m.st.spheres;

@@ -280,6 +280,7 @@ struct Simulation::Impl {
   std::vector<Real> chunk_energy;        // elastic energy per contact chunk of the last force evaluation
   Real elastic_energy = 0;
   void fill_view() const;
+  std::vector<ContactRecord> contact_records() const;
   std::uint64_t hash_key(const Vec3& x) const {
     const auto q = [&](Real v) { return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / ins_cell)) + (1 << 20)) & 0x1FFFFF; };
     return (q(x.x()) << 42) | (q(x.y()) << 21) | q(x.z());

@@ -48,6 +48,16 @@ void vecs(Buf& b, std::string_view name, std::span<const Vec3> v, std::size_t n)
   close_array(b);
 }
 
+void quats(Buf& b, std::string_view name, std::span<const Quat> v, std::size_t n) {
+  open_array(b, "Float64", name, 4);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Quat q = v.empty() ? Quat::Identity() : v[i];
+    fmt::format_to(std::back_inserter(b), "{}{:.17g} {:.17g} {:.17g} {:.17g}", i == 0 ? "" : (i % 2 ? " " : "\n"), q.w(),
+                   q.x(), q.y(), q.z());
+  }
+  close_array(b);
+}
+
 const char* kHeader = "<?xml version=\"1.0\"?>\n";
 
 }  // namespace
@@ -59,6 +69,9 @@ std::string vtu_particles_text(const ParticleFrameView& f) {
   check_size(f.velocity.size(), n, "velocity");
   check_size(f.angular_velocity.size(), n, "angular_velocity");
   check_size(f.contact_count.size(), n, "contact_count");
+  check_size(f.orientation.size(), n, "orientation");
+  check_size(f.material.size(), n, "material");
+  check_size(f.force.size(), n, "force");
   for (const auto& [name, v] : f.extra_scalars) {
     if (v.size() != n) throw std::invalid_argument("VTK particle frame: extra array '" + name + "' has the wrong size");
   }
@@ -71,6 +84,9 @@ std::string vtu_particles_text(const ParticleFrameView& f) {
   vecs(b, "velocity", f.velocity, n);
   vecs(b, "angular_velocity", f.angular_velocity, n);
   ints(b, "contact_count", f.contact_count, n);
+  quats(b, "orientation", f.orientation, n);
+  ints(b, "material", f.material, n);
+  vecs(b, "force", f.force, n);
   for (const auto& [name, v] : f.extra_scalars) reals(b, name, v, n);
   fmt::format_to(std::back_inserter(b), "      </PointData>\n      <Points>\n");
   vecs(b, "", f.centres, n);
@@ -91,6 +107,40 @@ std::string vtu_particles_text(const ParticleFrameView& f) {
 
 void write_vtu_particles(const std::filesystem::path& path, const ParticleFrameView& frame) {
   write_file_atomically(path, vtu_particles_text(frame));
+}
+
+std::string vtp_contacts_text(std::span<const ContactLine> lines) {
+  const std::size_t n = lines.size();
+  Buf b;
+  fmt::format_to(std::back_inserter(b), "{}<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
+                 "header_type=\"UInt64\">\n  <PolyData>\n    <Piece NumberOfPoints=\"{}\" NumberOfVerts=\"0\" "
+                 "NumberOfLines=\"{}\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n", kHeader, 2 * n, n);
+  std::vector<Vec3> points, force;
+  std::vector<Real> fn;
+  std::vector<Index> wall;
+  for (const ContactLine& l : lines) {
+    points.push_back(l.a), points.push_back(l.b);
+    force.push_back(l.force), fn.push_back(l.normal_force), wall.push_back(l.wall ? 1 : 0);
+  }
+  fmt::format_to(std::back_inserter(b), "      <CellData Scalars=\"normal_force\" Vectors=\"force\">\n");
+  reals(b, "normal_force", fn, n);
+  vecs(b, "force", force, n);
+  ints(b, "wall", wall, n);
+  fmt::format_to(std::back_inserter(b), "      </CellData>\n      <Points>\n");
+  vecs(b, "", points, 2 * n);
+  fmt::format_to(std::back_inserter(b), "      </Points>\n      <Lines>\n");
+  open_array(b, "Int64", "connectivity", 1);
+  for (std::size_t i = 0; i < n; ++i) fmt::format_to(std::back_inserter(b), "{}{} {}", i == 0 ? "" : (i % 6 ? " " : "\n"), 2 * i, 2 * i + 1);
+  close_array(b);
+  open_array(b, "Int64", "offsets", 1);
+  for (std::size_t i = 0; i < n; ++i) fmt::format_to(std::back_inserter(b), "{}{}", i == 0 ? "" : (i % 12 ? " " : "\n"), 2 * (i + 1));
+  close_array(b);
+  fmt::format_to(std::back_inserter(b), "      </Lines>\n    </Piece>\n  </PolyData>\n</VTKFile>\n");
+  return fmt::to_string(b);
+}
+
+void write_vtp_contacts(const std::filesystem::path& path, std::span<const ContactLine> lines) {
+  write_file_atomically(path, vtp_contacts_text(lines));
 }
 
 std::string vtp_mesh_text(const TriangleMesh& m, std::span<const Index> part) {

@@ -1,7 +1,9 @@
 // observer/vtk: VTK XML output that ParaView opens (granum/output/vtk_writer.hpp): every `interval` seconds the
 // spheres as an UnstructuredGrid (vtk/particles_NNNNNN.vtu: centres, radius, body_id, velocity and angular
-// velocity of the sphere's material point, contact_count) and the walls as PolyData (vtk/walls_NNNNNN.vtp, cell
-// array `part`: 0 shell, 1 base, 2 cover for a drum), indexed by the time series simulation.pvd in the run folder
+// velocity of the sphere's material point, contact_count, the body's orientation, material, the contact force on the
+// sphere), optionally the contact network (vtk/contacts_NNNNNN.vtp: a line per contact), and the walls as PolyData
+// (vtk/walls_NNNNNN.vtp, cell array `part`: 0 shell, 1 base, 2 cover for a drum), indexed by the time series
+// simulation.pvd in the run folder
 // (rewritten after each frame, so an interrupted run still opens). Every file is written atomically.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -24,6 +26,7 @@ class VtkObserver final : public Observer {
     dir_ = p.string("directory");
     walls_ = p.boolean("walls");
     pvd_name_ = p.string("pvd");
+    contacts_ = p.boolean("contacts");
   }
   long long every(Real dt) const override { return std::max<long long>(1, std::llround(interval_ / dt)); }
   void on_start(const SimView& v) override {
@@ -63,11 +66,13 @@ class VtkObserver final : public Observer {
     vel_.resize(sp.size());
     omega_.resize(sp.size());
     bid_.resize(sp.size());
+    q_.resize(sp.size());
     for (std::size_t s = 0; s < sp.size(); ++s) {
       const auto k = static_cast<std::size_t>(sp.body[s]);
       // the body's id, not its index: the engine may renumber the arrays between frames (reorder_every)
       bid_[s] = k < b.id.size() ? b.id[k] : sp.body[s];
       omega_[s] = b.omega[k];
+      q_[s] = b.q[k];
       vel_[s] = b.v[k] + b.omega[k].cross(sp.x[s] - b.x[k]);
     }
     ParticleFrameView f;
@@ -80,10 +85,39 @@ class VtkObserver final : public Observer {
       cc_.assign(v.contact_count->begin(), v.contact_count->end());
       f.contact_count = cc_;
     }
+    f.orientation = q_;
+    f.material = sp.material;
+    // The contact force on each sphere and, if asked, the network: from the touching contacts of the last step.
+    force_.assign(sp.size(), Vec3::Zero());
+    lines_.clear();
+    if (v.contacts) {
+      for (const ContactRecord& c : v.contacts()) {
+        const auto i = static_cast<std::size_t>(c.i);
+        force_[i] += c.force;
+        ContactLine l;
+        l.a = sp.x[i];
+        l.force = c.force;
+        l.normal_force = c.force.dot(c.normal);
+        if (c.j >= 0) {
+          force_[static_cast<std::size_t>(c.j)] -= c.force;
+          l.b = sp.x[static_cast<std::size_t>(c.j)];
+        } else {
+          l.b = sp.x[i] - (sp.radius[i] - 0.5 * c.overlap) * c.normal;  // the contact point on the wall
+          l.wall = true;
+        }
+        if (contacts_) lines_.push_back(l);
+      }
+    }
+    f.force = force_;
     const std::string stem = fmt::format("{:06d}", frames_);
     const fs::path pf = fs::path(dir_) / ("particles_" + stem + ".vtu");
     write_vtu_particles(v.output_dir / pf, f);
     pvd_->add(v.time, pf, 0);
+    if (contacts_) {
+      const fs::path pc = fs::path(dir_) / ("contacts_" + stem + ".vtp");
+      write_vtp_contacts(v.output_dir / pc, lines_);
+      pvd_->add(v.time, pc, 2);
+    }
     if (walls_ && v.walls && !v.walls->empty()) {
       TriangleMesh m;
       std::vector<Index> part;
@@ -108,12 +142,14 @@ class VtkObserver final : public Observer {
   spdlog::logger* log_;
   Real interval_ = 0.1;
   std::string dir_, pvd_name_;
-  bool walls_ = true;
+  bool walls_ = true, contacts_ = false;
   std::unique_ptr<PvdCollection> pvd_;
   int frames_ = 0;
   long long last_step_ = -1;
-  std::vector<Vec3> vel_, omega_;
+  std::vector<Vec3> vel_, omega_, force_;
+  std::vector<Quat> q_;
   std::vector<Index> cc_, bid_;
+  std::vector<ContactLine> lines_;
 };
 
 std::unique_ptr<Observer> make(const ParamTable& p, const BuildContext& ctx) {
@@ -122,13 +158,16 @@ std::unique_ptr<Observer> make(const ParamTable& p, const BuildContext& ctx) {
 
 void register_all(Registrar& r) {
   r.add_observer("vtk", &make,
-                 "ParaView output: spheres (.vtu: radius, body_id, velocity, angular_velocity, contact_count) and "
-                 "wall meshes (.vtp, cell array part) every `interval`, with a .pvd time series",
+                 "ParaView output: spheres (.vtu: radius, body_id, velocity, angular_velocity, contact_count, "
+                 "orientation, material, force), the contact network (.vtp lines, optional) and wall meshes (.vtp, "
+                 "cell array part) every `interval`, with a .pvd time series",
                  {
                      ParamSpec::real("interval", "s", "Simulated time between frames").positive().def(ParamValue(Real(0.1))),
                      ParamSpec::string("directory", "Folder for the frames, inside the run folder").def("vtk"),
                      ParamSpec::string("pvd", "Name of the time-series file in the run folder").def("simulation.pvd"),
                      ParamSpec::boolean("walls", "Also write the wall meshes").def(ParamValue(true)),
+                     ParamSpec::boolean("contacts", "Also write the contact network (force chains): a line per contact")
+                         .def(ParamValue(false)),
                  });
 }
 

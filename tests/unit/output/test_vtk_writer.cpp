@@ -52,6 +52,12 @@ TEST_CASE("particles .vtu: structure, types and values", "[vtk]") {
   f.body_id = body;
   f.velocity = v;
   f.contact_count = contacts;  // angular_velocity left empty: zeros
+  const std::vector<Quat> q{Quat::Identity(), Quat(0.5, 0.5, 0.5, 0.5), Quat(0, 0, 0, 1)};
+  const std::vector<Index> mat{0, 0, 2};
+  const std::vector<Vec3> force{Vec3(0, 0, 1e-3), Vec3(0, 0, -1e-3), Vec3(2, 0, 0)};
+  f.orientation = q;
+  f.material = mat;
+  f.force = force;
   const std::vector<Real> speed{1, 2, 3};
   f.extra_scalars.emplace_back("speed & \"weird\" <name>", speed);
   const auto path = temp_dir() / "particles.vtu";
@@ -71,6 +77,7 @@ TEST_CASE("particles .vtu: structure, types and values", "[vtk]") {
   };
   for (const Expect& e : {Expect{"radius", "Float64", 1}, Expect{"body_id", "Int32", 1}, Expect{"velocity", "Float64", 3},
                           Expect{"angular_velocity", "Float64", 3}, Expect{"contact_count", "Int32", 1},
+                          Expect{"orientation", "Float64", 4}, Expect{"material", "Int32", 1}, Expect{"force", "Float64", 3},
                           Expect{"connectivity", "Int64", 1}, Expect{"offsets", "Int64", 1}, Expect{"types", "UInt8", 1},
                           Expect{"speed & \"weird\" <name>", "Float64", 1}}) {
     INFO(e.name);
@@ -83,6 +90,9 @@ TEST_CASE("particles .vtu: structure, types and values", "[vtk]") {
   CHECK(numbers(array_named(root, "radius")->text) == std::vector<double>(r.begin(), r.end()));
   CHECK(numbers(array_named(root, "contact_count")->text) == std::vector<double>{3, 0, 5});
   CHECK(numbers(array_named(root, "types")->text) == std::vector<double>{1, 1, 1});
+  CHECK(numbers(array_named(root, "orientation")->text) == std::vector<double>{1, 0, 0, 0, 0.5, 0.5, 0.5, 0.5, 0, 0, 0, 1});
+  CHECK(numbers(array_named(root, "material")->text) == std::vector<double>{0, 0, 2});
+  CHECK(numbers(array_named(root, "force")->text) == std::vector<double>{0, 0, 1e-3, 0, 0, -1e-3, 2, 0, 0});
   CHECK(numbers(array_named(root, "offsets")->text) == std::vector<double>{1, 2, 3});
   const auto pts = root.find_all("Points");
   REQUIRE(pts.size() == 1);
@@ -111,6 +121,28 @@ TEST_CASE("particles .vtu: structure, types and values", "[vtk]") {
   } else {
     WARN("python3 'vtk' module not available: .vtu not read back with VTK's reader (XML structure checked only)");
   }
+}
+
+TEST_CASE("contact network .vtp: a line per contact, from centre to centre or to the wall point", "[vtk]") {
+  const std::vector<ContactLine> lines{{Vec3(0, 0, 0), Vec3(3e-3, 0, 0), Vec3(-0.2, 0, 0), 0.2, false},
+                                       {Vec3(3e-3, 0, 0), Vec3(3e-3, 0, -1.5e-3), Vec3(0, 0, 0.7), 0.7, true}};
+  const XmlNode root = parse_xml(vtp_contacts_text(lines));
+  CHECK(root.attrs.at("type") == "PolyData");
+  const auto pieces = root.find_all("Piece");
+  REQUIRE(pieces.size() == 1);
+  CHECK(pieces[0]->attrs.at("NumberOfPoints") == "4");
+  CHECK(pieces[0]->attrs.at("NumberOfLines") == "2");
+  CHECK(numbers(array_named(root, "connectivity")->text) == std::vector<double>{0, 1, 2, 3});
+  CHECK(numbers(array_named(root, "offsets")->text) == std::vector<double>{2, 4});
+  CHECK(numbers(array_named(root, "normal_force")->text) == std::vector<double>{0.2, 0.7});
+  CHECK(numbers(array_named(root, "wall")->text) == std::vector<double>{0, 1});
+  CHECK(numbers(array_named(root, "force")->text) == std::vector<double>{-0.2, 0, 0, 0, 0, 0.7});
+  const auto pts = root.find_all("Points");
+  REQUIRE(pts.size() == 1);
+  CHECK(numbers(pts[0]->children.at(0).text) == std::vector<double>{0, 0, 0, 3e-3, 0, 0, 3e-3, 0, 0, 3e-3, 0, -1.5e-3});
+  // An empty network is a valid file (a frame before the first contact).
+  const XmlNode empty = parse_xml(vtp_contacts_text({}));
+  CHECK(empty.find_all("Piece").at(0)->attrs.at("NumberOfLines") == "0");
 }
 
 TEST_CASE("wall mesh .vtp and the .pvd collection", "[vtk]") {

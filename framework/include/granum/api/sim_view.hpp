@@ -1,6 +1,7 @@
 #pragma once
 // What observers and inserters see of a running simulation.
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -24,6 +25,19 @@ struct ShapeLibraryEntry {
   Real fraction = 1;         // number fraction within its generator
 };
 
+// One touching contact at the last force evaluation (observers, tests, output).
+struct ContactRecord {
+  Index i = -1;        // sphere
+  Index j = -1;        // sphere, or -1 for a wall contact
+  Index wall = -1;     // wall index for wall contacts
+  Index feature = -1;  // wall feature (drum part, triangle)
+  Vec3 force = Vec3::Zero();     // on i
+  Vec3 torque_i = Vec3::Zero(), torque_j = Vec3::Zero();
+  Real overlap = 0;
+  Vec3 normal = Vec3::Zero();
+  std::vector<Real> history;
+};
+
 struct SimView {
   const ParticleState* state = nullptr;
   const std::vector<const Wall*>* walls = nullptr;
@@ -42,6 +56,9 @@ struct SimView {
   long long n_contacts = 0, n_wall_contacts = 0;
   // An inserter still places bodies: the bed is being poured, and a measurement of it means nothing yet.
   bool pouring = false;
+  // The touching contacts at the last force evaluation, gathered when called (O(contacts): for observers that sample
+  // now and then, not every step). Sphere indices are those of *state.
+  std::function<std::vector<ContactRecord>()> contacts;
 };
 
 }  // namespace granum

@@ -109,18 +109,6 @@ struct Energies {
   Real mechanical() const { return total() + elastic; }       // kinetic + elastic (no gravity potential)
 };
 
-// One touching contact at the last force evaluation (for tests, output and debugging).
-struct ContactRecord {
-  Index i = -1;        // sphere
-  Index j = -1;        // sphere, or -1 for a wall contact
-  Index wall = -1;     // wall index for wall contacts
-  Index feature = -1;  // wall feature (drum part, triangle)
-  Vec3 force = Vec3::Zero();     // on i
-  Vec3 torque_i = Vec3::Zero(), torque_j = Vec3::Zero();
-  Real overlap = 0;
-  Vec3 normal = Vec3::Zero();
-  std::vector<Real> history;
-};
 
 class GRANUM_API Simulation final : public InsertionTarget {
  public:

@@ -26,12 +26,27 @@ struct ParticleFrameView {
   std::span<const Vec3> velocity;          // m/s (of the sphere's material point, or of the body: caller's choice)
   std::span<const Vec3> angular_velocity;  // rad/s
   std::span<const Index> contact_count;
+  std::span<const Quat> orientation;       // of the sphere's body, written as 4 components w, x, y, z
+  std::span<const Index> material;         // material index (MaterialTable order)
+  std::span<const Vec3> force;             // sum of the contact forces on the sphere, N
   std::vector<std::pair<std::string, std::span<const Real>>> extra_scalars;  // more Float64 point arrays
 };
 
 // Throws std::invalid_argument when a non-empty field's size differs from centres.size().
 std::string vtu_particles_text(const ParticleFrameView& frame);
 void write_vtu_particles(const std::filesystem::path& path, const ParticleFrameView& frame);
+
+// The contact network (force chains): one line per touching contact, from sphere i's centre to sphere j's (or to
+// the contact point on a wall), with cell arrays "force" (on i, N), "normal_force" (N, > 0 pushing apart) and
+// "wall" (1 for a wall contact). In ParaView: Tube filter, radius scaled by normal_force.
+struct ContactLine {
+  Vec3 a = Vec3::Zero(), b = Vec3::Zero();
+  Vec3 force = Vec3::Zero();
+  Real normal_force = 0;
+  bool wall = false;
+};
+std::string vtp_contacts_text(std::span<const ContactLine> lines);
+void write_vtp_contacts(const std::filesystem::path& path, std::span<const ContactLine> lines);
 
 // Triangles as PolyData Polys. `cell_part` (optional, one per triangle) becomes the Int32 cell array "part"
 // (e.g. 0 shell, 1 base, 2 cover) so walls can be coloured by part.

@@ -1,0 +1,1 @@
+granum_add_plugin(observer wall_load SOURCES plugin.cpp)
