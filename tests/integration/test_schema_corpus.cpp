@@ -148,6 +148,9 @@ const std::map<std::string, std::map<std::string, std::string>>& plugin_hints() 
       // "give exactly one of bodies and file": one body at the middle of the small drum's axis.
       {"inserter/list", {{"bodies", "[{ position = [0.0, 0.025, 0.0] }]"}}},
       {"inserter/rain", {{"count", "10"}}},
+      // "give exactly one of ...": one sphere; one size.
+      {"shape/clump", {{"spheres", "[{ centre = [0.0, 0.0, 0.0], diameter = 0.0035 }]"}}},
+      {"shape/ellipsoid_clump", {{"length", "0.007"}, {"width", "0.0035"}, {"thickness", "0.003"}}},
       {"inserter/random", {{"count", "10"}}},
   };
   return h;
