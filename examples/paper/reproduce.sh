@@ -14,12 +14,12 @@ mkdir -p "$O"
 
 # Eq. 15 and Table 9: quadratic model of Table 7 on the unrounded means of the 4 replicate columns.
 "$GRANUM" study fit $D/table7_ccd_particle_particle.csv --factors A,B \
-  --response rep1_deg,rep2_deg,rep3_deg,rep4_deg --name AOR_90 --model quadratic \
+  --response rep1_deg,rep2_deg,rep3_deg,rep4_deg --name AOR_90_deg --model quadratic \
   --coded-low A=0.15,B=0.15 --coded-high A=0.45,B=0.45 \
   --json $O/table9_fit.json --csv $O/table9_anova.csv --plot-dir $O/table9_plots > $O/table9_fit.txt
 
 # Table 10: quadratic model of Table 8 on the printed average column.
-"$GRANUM" study fit $D/table8_ccd_particle_material.csv --factors D,E --response average_deg --name AOR_45 \
+"$GRANUM" study fit $D/table8_ccd_particle_material.csv --factors D,E --response average_deg --name AOR_45_deg \
   --json $O/table10_fit.json --csv $O/table10_anova.csv --plot-dir $O/table10_plots > $O/table10_fit.txt
 
 # Particle-particle calibration: target 36.17 deg (mean of Table 1 at 90 deg), published optimum (0.15, 0.36).
