@@ -35,8 +35,11 @@ std::string format_wall_time(double s) {
 
 RunSize estimate_size(const Scenario& sc, const std::vector<ShapeLibraryEntry>& shapes) {
   RunSize r;
-  for (const Instance& in : sc.inserters)
+  for (const Instance& in : sc.inserters) {
     if (in.params.has("count")) r.bodies += in.params.integer("count");
+    // inserter/list: its bodies tables (a CSV file's rows are not counted before the run)
+    if (in.type == "list" && in.params.has("bodies")) r.bodies += static_cast<long long>(in.params.table_list("bodies").size());
+  }
   double weight = 0;
   for (const auto& e : shapes) {
     r.spheres_per_body += e.fraction * static_cast<double>(e.shape.radii.size());

@@ -14,7 +14,8 @@ class Simulation;
 namespace granum::run {
 
 struct RunSize {
-  long long bodies = 0;        // the inserters' `count`s (inserters sized by mass or fill fraction are not counted)
+  long long bodies = 0;        // the inserters' `count`s and listed bodies (inserters sized by mass or fill fraction,
+                               // and bodies listed in a CSV file, are not counted)
   double spheres_per_body = 0; // number-weighted over the shape classes
   double spheres() const { return static_cast<double>(bodies) * spheres_per_body; }
 };
