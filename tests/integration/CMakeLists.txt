@@ -69,13 +69,14 @@ if(GRANUM_MPI_FOUND)
 endif()
 
 # The simulation-backed trace through real runs of a tiny drum: a hidden rough plate is found, its friction
-# recovered, the error brought to the noise; two inseparable candidates are not picked; clean data add nothing.
-add_test(NAME "integration: simulation-backed trace finds a hidden effect in a tiny drum (positive, confounded, negative)"
+# recovered, the error brought to the noise; two inseparable candidates are not picked; clean data add nothing; a
+# cohesive plate is found by a candidate that changes the contact model (cohesion/sjkr), and not found when absent.
+add_test(NAME "integration: simulation-backed trace finds a hidden effect in a tiny drum (positive, confounded, negative, a physical candidate)"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/simulation_trace.sh $<TARGET_FILE:granum_cli>
                  ${CMAKE_SOURCE_DIR}/tests/data/trace_sim)
-set_tests_properties("integration: simulation-backed trace finds a hidden effect in a tiny drum (positive, confounded, negative)"
+set_tests_properties("integration: simulation-backed trace finds a hidden effect in a tiny drum (positive, confounded, negative, a physical candidate)"
                      PROPERTIES LABELS "integration;trace" TIMEOUT 1200
-                     # the longest test (103 s Release, 253 s under ASan): start it first, so that the rest of the
+                     # the longest test (about 3 min in Release; reduced under ASan): start it first, so that the rest of the
                      # suite runs beside it instead of after it (a clean clone has no cost data for ctest to use)
                      COST 1000)
 

@@ -7,6 +7,10 @@
 #               uncovered cover friction is refused as confounded with A, RMSE after <= 1.5 x the noise sd.
 #   confounded: y_friction vs y_rolling (both act only at the y plate): reported as not separable, nothing added.
 #   negative:   data from the declared model alone (A = 0.5, plates as declared): nothing significant, nothing added.
+#   cohesion:   a physical candidate: data from the drum with a cohesive y plate (SJKR, 3e3 J/m^3, the contact a
+#               composite with cohesion/sjkr), candidates x_friction, y_cohesion (switches the contact model),
+#               cover_friction: y_cohesion is named and added, 3e3 lies in its interval, the error falls.
+#   cohesion_negative: the declared data against the same candidates: nothing added.
 # Then: the same trace again reuses every run and gives the same result; a bad trace file exits 2 at file:line.
 # GRANUM_TEST_REDUCED=1 (sanitizer pass): the positive trace only (it walks every stage: calibration, residual,
 # ranking, VIF refusal, joint refit, confirmation runs), shorter runs with one replicate and two seeds, then the
@@ -15,7 +19,8 @@ set -euo pipefail
 granum="$1"; data="$2"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-cp "$data"/drum.toml "$data"/positive.toml "$data"/confounded.toml "$data"/negative.toml "$work/"
+cp "$data"/drum.toml "$data"/positive.toml "$data"/confounded.toml "$data"/negative.toml "$data"/cohesion.toml \
+   "$data"/cohesion_negative.toml "$work/"
 reduced="${GRANUM_TEST_REDUCED:-0}"
 seeds="101 102 103 104"
 if [ "$reduced" = "1" ]; then
@@ -23,18 +28,21 @@ if [ "$reduced" = "1" ]; then
   sed -i 's/^replicates = 2$/replicates = 1\nset = ["simulation.duration=0.7", "observers.aor.start=0.3", "observers.aor.samples=4", "inserters.fill.count=100"]/' "$work/positive.toml"
 fi
 
-# measured.csv at A = 0.5 and the given grain-y friction (two runs at a time; rows in a fixed order).
+# measured.csv at A = 0.5 and the given grain-y friction (two runs at a time; rows in a fixed order); further
+# arguments are more --set options (they name the data folder's variant with the third argument).
 measure() {
-  local out="$1" yf="$2" m s
+  local out="$1" yf="$2" tag="${3:-plain}" m s
+  shift 3 || shift $#
+  local more=("$@")
   mkdir -p "$work/data"
   local extra=()
   [ "$reduced" = "1" ] && extra=(--set simulation.duration=0.7 --set observers.aor.start=0.3 --set observers.aor.samples=4 --set inserters.fill.count=100)
   for m in w x y z; do
     for s in $seeds; do
-      local dir="$work/data/$m.$yf.$s"
+      local dir="$work/data/$tag.$m.$yf.$s"
       "$granum" run "$work/drum.toml" --output "$dir" --force --threads 1 --set "walls.drum.base_material=\"$m\"" \
         --set 'interactions."grain-grain".static_friction=0.5' --set "interactions.\"grain-y\".static_friction=$yf" \
-        --set "simulation.seed=$s" "${extra[@]}" > "$dir.log" 2>&1 &
+        --set "simulation.seed=$s" "${extra[@]}" "${more[@]}" > "$dir.log" 2>&1 &
       if [ "$(jobs -rp | wc -l)" -ge 2 ]; then wait -n || true; fi
     done
   done
@@ -42,7 +50,7 @@ measure() {
   echo "material,rpm,seed,aor_deg" > "$out.tmp"
   for m in w x y z; do
     for s in $seeds; do
-      local dir="$work/data/$m.$yf.$s"
+      local dir="$work/data/$tag.$m.$yf.$s"
       test -s "$dir/results.json" || { cat "$dir.log"; exit 1; }
       python3 -c "import json,sys; print('$m,15,$s,%.6f' % json.load(open('$dir/results.json'))['results']['aor.aor_mean_deg'])" >> "$out.tmp"
     done
@@ -50,11 +58,14 @@ measure() {
   mv "$out.tmp" "$out"
 }
 measure "$work/measured_hidden.csv" 0.45
-traces="positive confounded negative"
+traces="positive confounded negative cohesion cohesion_negative"
 if [ "$reduced" = "1" ]; then
   traces="positive"
 else
   measure "$work/measured_declared.csv" 0.2
+  measure "$work/measured_cohesive.csv" 0.2 cohesive --set 'interactions."grain-y".cohesion_energy_density=3000' \
+    --set 'contact.type="composite"' --set 'contact.normal="hertz"' --set 'contact.cohesion="sjkr"' \
+    --set 'contact.tangential="mindlin_no_slip"' --set 'contact.rolling="cdt"'
 fi
 
 for t in $traces; do
@@ -65,7 +76,7 @@ done
 python3 - "$work/out" "$reduced" <<'PY'
 import json, sys
 out, reduced = sys.argv[1], sys.argv[2] == "1"
-names = ("positive",) if reduced else ("positive", "confounded", "negative")
+names = ("positive",) if reduced else ("positive", "confounded", "negative", "cohesion", "cohesion_negative")
 for n in names:
     j = json.load(open(f"{out}/{n}.json"))
     for k in ("residual", "ranking", "added", "error_before", "error_after", "per_condition", "noise"):
@@ -74,7 +85,7 @@ for n in names:
 if reduced:
     print("reduced: the positive trace ran and wrote its report")
     sys.exit(0)
-pos, conf, neg = (json.load(open(f"{out}/{n}.json")) for n in names)
+pos, conf, neg, coh, cohneg = (json.load(open(f"{out}/{n}.json")) for n in names)
 # Positive control.
 assert pos["residual"]["significant"], pos["residual"]
 assert pos["ranking"][0]["name"] == "y_friction", [r["name"] for r in pos["ranking"]]
@@ -97,6 +108,17 @@ assert "cannot be told apart" in conf["decision"], conf["decision"]
 # Negative control.
 assert not neg["residual"]["significant"] or neg["added"] is None, neg["decision"]
 assert neg["added"] is None, neg["decision"]
+# Physical candidate: the cohesive y plate is named and added with its strength, and nothing is added without it.
+assert coh["residual"]["significant"], coh["residual"]
+assert coh["ranking"][0]["name"] == "y_cohesion", [r["name"] for r in coh["ranking"]]
+assert coh["added"] == "y_cohesion", coh["decision"]
+clo, chi = coh["added_strength"]["ci"]
+assert clo <= 3000 <= chi, (clo, chi)
+assert coh["error_after"]["rmse"] < coh["error_before"]["rmse"]
+assert coh["error_after"]["rmse"] <= 1.5 * coh["noise"]["pure_error_sd"], coh["error_after"]
+assert cohneg["added"] is None, cohneg["decision"]
+print(f"cohesion: y_cohesion {coh['added_strength']['value']:.0f} [{clo:.0f}, {chi:.0f}] (truth 3000), RMSE "
+      f"{coh['error_before']['rmse']:.2f} -> {coh['error_after']['rmse']:.2f}; nothing planted: {cohneg['decision'][:50]}")
 print(f"positive: y_friction {pos['added_strength']['value']:.3f} [{lo:.3f}, {hi:.3f}] (truth 0.45), RMSE "
       f"{pos['error_before']['rmse']:.2f} -> {pos['error_after']['rmse']:.2f} (noise sd {sd:.2f}); "
       f"confounded: {conf['decision'][:60]}...; negative: p = {neg['residual']['p_value']:.3f}")
