@@ -4,6 +4,8 @@
 #   hertz_epsd   Hertz-Mindlin + EPSD rolling friction            (elastic-plastic spring-dashpot, EDEM type C)
 #   linear_cdt   linear spring-dashpot + Coulomb + CDT rolling     (collision time 0.5 ms, see README.md)
 #   linear_epsd  linear spring-dashpot + Coulomb + EPSD rolling
+#   hertz_cdt_liggghts  Hertz-Mindlin + CDT on the relative spin, lever R*, elastic F_n (LIGGGHTS' cdt)
+#   hertz_cdt_radius    Hertz-Mindlin + CDT (own spin) with the sphere radius as lever instead of the COM distance
 # each with the same seeds (same pour), one thread per run, and prints the angle of repose, the coordination number
 # and the wall time side by side; writes OUT/runs.csv, then (summarise.py) OUT/summary.{md,csv} and OUT/compare.svg
 # (bar charts with value axes; AOR with its 95 % interval over the seeds).
@@ -11,7 +13,7 @@
 # A law of one's own joins the table (and is compared with hertz_cdt) with
 #   EXTRA_MODEL=name EXTRA_SET="--set contact.type=... ..." compare.sh ...   (MODELS="hertz_cdt name" runs a subset)
 # (docs/writing-a-plugin.md).
-# About 4 models x 3 seeds x 10-15 s = 2-3 min on one core.
+# About 6 models x 3 seeds x 10-15 s = 3-5 min on one core (SEEDS="..." for more).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 granum="${1:-build/bin/granum}"
@@ -25,8 +27,10 @@ declare -A overrides=(
   [hertz_epsd]="--set contact.rolling=epsd"
   [linear_cdt]="--set contact.type=linear_coulomb --set contact.collision_time=5e-4 --set contact.rolling=cdt"
   [linear_epsd]="--set contact.type=linear_coulomb --set contact.collision_time=5e-4 --set contact.rolling=epsd"
+  [hertz_cdt_liggghts]="--set contact.rolling=cdt --set contact.semantics=liggghts"
+  [hertz_cdt_radius]="--set contact.rolling=cdt --set contact.lever=radius"
 )
-models="hertz_cdt hertz_epsd linear_cdt linear_epsd"
+models="hertz_cdt hertz_epsd linear_cdt linear_epsd hertz_cdt_liggghts hertz_cdt_radius"
 if [ -n "${EXTRA_MODEL:-}" ]; then
   overrides[$EXTRA_MODEL]="${EXTRA_SET:?EXTRA_SET: the --set options of $EXTRA_MODEL}"
   models="$models $EXTRA_MODEL"

@@ -16,11 +16,18 @@ import statistics as st
 import sys
 
 LABEL = {"hertz_cdt": "Hertz-Mindlin + CDT", "hertz_epsd": "Hertz-Mindlin + EPSD",
-         "linear_cdt": "linear + CDT", "linear_epsd": "linear + EPSD"}
-COLOUR = {"hertz_cdt": "#1f77b4", "hertz_epsd": "#6baed6", "linear_cdt": "#d62728", "linear_epsd": "#fc9272"}
+         "linear_cdt": "linear + CDT", "linear_epsd": "linear + EPSD",
+         "hertz_cdt_liggghts": "Hertz-Mindlin + CDT, relative spin (LIGGGHTS)",
+         "hertz_cdt_radius": "Hertz-Mindlin + CDT, lever = sphere radius"}
+# Two short lines under each bar of the picture.
+BAR_LABEL = {"hertz_cdt_liggghts": ("HM CDT", "rel. spin"), "hertz_cdt_radius": ("HM CDT", "lever r")}
+COLOUR = {"hertz_cdt": "#1f77b4", "hertz_epsd": "#6baed6", "linear_cdt": "#d62728", "linear_epsd": "#fc9272",
+          "hertz_cdt_liggghts": "#2ca02c", "hertz_cdt_radius": "#98df8a"}
 # Differences worth reading: the rolling law at each normal law, the normal law at each rolling law.
 CONTRASTS = [("hertz_cdt", "hertz_epsd"), ("linear_cdt", "linear_epsd"),
-             ("hertz_cdt", "linear_cdt"), ("hertz_epsd", "linear_epsd")]
+             ("hertz_cdt", "linear_cdt"), ("hertz_epsd", "linear_epsd"),
+             # the readings of the rolling law (docs/physics.md §2.3, §2.5)
+             ("hertz_cdt", "hertz_cdt_liggghts"), ("hertz_cdt", "hertz_cdt_radius"), ("hertz_epsd", "hertz_cdt_liggghts")]
 
 
 def t_cdf(t, df):
@@ -172,8 +179,9 @@ def write_svg(out, summ, seeds):
             svg.append(f'<text x="{cx:.1f}" y="{base - h - e(x) * scale - 4:.1f}" text-anchor="middle" '
                        f'font-size="11">{v:.1f}</text>')
             name = LABEL.get(x["model"], x["model"]).replace("Hertz-Mindlin", "HM")
-            svg.append(f'<text x="{cx:.1f}" y="{base + 16}" text-anchor="middle" font-size="11">{name.split(" + ")[0]}</text>')
-            svg.append(f'<text x="{cx:.1f}" y="{base + 30}" text-anchor="middle" font-size="11">{name.split(" + ")[-1]}</text>')
+            line1, line2 = BAR_LABEL.get(x["model"], (name.split(" + ")[0], name.split(" + ")[-1]))
+            svg.append(f'<text x="{cx:.1f}" y="{base + 16}" text-anchor="middle" font-size="11">{line1}</text>')
+            svg.append(f'<text x="{cx:.1f}" y="{base + 30}" text-anchor="middle" font-size="11">{line2}</text>')
     svg.append(f'<text x="{W / 2}" y="{H - 14}" text-anchor="middle" font-size="11" fill="#555">paper target (full-scale '
                f'drum, vertical): 36.17 deg; the demo is not expected to match it</text>')
     svg.append("</svg>")
