@@ -82,7 +82,7 @@ diameter = 2.0e-3
              Catch::Contains("bad.csv:2:7"));
 }
 
-TEST_CASE("shape/ellipsoid_clump: a seed exactly L long, W wide and T thick; a sphere when L = W = T",
+TEST_CASE("shape/ellipsoid_clump: a seed exactly L long, W wide and T thick, and a sphere when L = W = T",
           "[integration][shape]") {
   const fs::path d = test::fresh_temp_dir("granum_ellipsoid_clump");
   const auto round = shapes_of("[shapes.s]\ntype = \"ellipsoid_clump\"\nmaterial = \"grain\"\nlength = 4.0e-3\n"
