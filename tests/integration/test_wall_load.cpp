@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "cli_run.hpp"
+#include "reduced_size.hpp"
 #include "granum/core/types.hpp"
 #include "unit/output/xml_check.hpp"
 
@@ -87,7 +88,10 @@ TEST_CASE("wall_load: a bed at rest weighs on the drum with its weight", "[integ
 }
 
 TEST_CASE("wall_load: the drive torque of a turning drum balances the moment of the bed's weight", "[integration][wall_load]") {
-  const auto r = run_drum("turning", 20.0, 1.2).results;
+  // Under the sanitizers (GRANUM_TEST_REDUCED=1) a shorter run walks the same code; the balance is asserted at full
+  // length in the Release suite.
+  const bool reduced = granum::test::reduced_size();
+  const auto r = run_drum("turning", 20.0, reduced ? 0.5 : 1.2).results;
   const double drive = r["load.drum.drive_torque_mean_Nm"].get<double>();
   const double weight = r["load.drum.weight_torque_mean_Nm"].get<double>();
   INFO("drive torque " << drive << " N m, moment of the weight " << weight << " N m, power "
@@ -96,6 +100,6 @@ TEST_CASE("wall_load: the drive torque of a turning drum balances the moment of 
   CHECK(std::abs(weight) > 0.002 * kBedWeight * 0.075);
   // ... and the drive holds it there: the two balance to 2 % (the rest is the change of the bed's angular
   // momentum over the averaging window and the sampling of a fluctuating torque).
-  CHECK(-drive == Approx(weight).epsilon(0.02));
+  if (!reduced) CHECK(-drive == Approx(weight).epsilon(0.02));
   CHECK(r["load.drum.drive_power_mean_W"].get<double>() > 0);
 }
