@@ -35,6 +35,7 @@ class WallLoadObserver final : public Observer {
   }
   long long every(Real dt) const override { return std::max<long long>(1, std::llround(interval_ / dt)); }
   void on_start(const SimView& v) override {
+    started_ = true;
     t0_ = v.time;
     pick_walls(v);
     record(v);
@@ -61,7 +62,10 @@ class WallLoadObserver final : public Observer {
     }
     return r;
   }
+  // The walls are looked up in on_start; a checkpoint written before it (while pouring) holds no sums.
   void save_state(ByteWriter& w) const override {
+    w.put(started_);
+    if (!started_) return;
     w.put(t0_), w.put(rows_), w.put(since_write_), w.put(last_step_), w.put<long long>(samples_);
     for (std::size_t k = 0; k < walls_.size(); ++k) {
       w.put(sum_drive_[k]), w.put(sum_power_[k]), w.put(sum_weight_[k]);
@@ -69,6 +73,8 @@ class WallLoadObserver final : public Observer {
     }
   }
   void load_state(ByteReader& r, const SimView& v) override {
+    r.get(started_);
+    if (!started_) return;
     pick_walls(v);
     r.get(t0_), r.get(rows_), r.get(since_write_), r.get(last_step_), r.get(samples_);
     for (std::size_t k = 0; k < walls_.size(); ++k) {
@@ -147,6 +153,7 @@ class WallLoadObserver final : public Observer {
   std::vector<Index> walls_;
   int since_write_ = 0;
   long long last_step_ = -1, samples_ = 0;
+  bool started_ = false;
   std::vector<Real> sum_drive_, sum_power_, sum_weight_;
   std::vector<Vec3> sum_force_;
 };
