@@ -52,6 +52,8 @@ for run in sys.argv[1:]:
                  "difference_deg": round(m - edem_mean, 2) if edem else None,
                  "simulated_s": round(res["simulated_time_s"] - res["warm_start"]["bed_time_s"], 3),
                  "wall_s": round(res["wall_time_s"]), "threads": res["provenance"]["threads"],
+                 # a run resumed from a checkpoint times only its last part: the wall time of the whole is unknown
+                 "restarted": "restarted_from" in res,
                  "commit": res["provenance"]["git_commit"], "run": os.path.basename(os.path.normpath(run))})
 with open(os.path.join(here, "validation.csv"), "w", newline="") as f:
     w = csv.DictWriter(f, fieldnames=list(rows[0].keys())); w.writeheader(); w.writerows(rows)
@@ -60,6 +62,8 @@ lines = ["| drum | A | B | D | E | wheat G (Pa) | Granum AOR (°), 95 % interval
 for r in rows:
     e = f"{r['edem_aor_deg']:.2f} [{r['edem_min_deg']:.2f}–{r['edem_max_deg']:.2f}]" if r["edem_aor_deg"] is not None else "not a CCD point"
     d = f"{r['difference_deg']:+.2f}" if r["difference_deg"] is not None else "–"
-    lines.append(f"| {r['plate_angle_deg']:.0f}° | {r['A']:.2f} | {r['B']:.2f} | {r['D']:.2f} | {r['E']:.2f} | {r['G_Pa']:.3g} | {r['granum_aor_deg']:.2f} ({r['granum_ci95_lo']:.2f}–{r['granum_ci95_hi']:.2f}) | {e} | {d} | {r['steady_at_s']} | {r['simulated_s']} | {r['wall_s']} ({r['threads']}) |")
+    lines.append(f"| {r['plate_angle_deg']:.0f}° | {r['A']:.2f} | {r['B']:.2f} | {r['D']:.2f} | {r['E']:.2f} | {r['G_Pa']:.3g} | {r['granum_aor_deg']:.2f} ({r['granum_ci95_lo']:.2f}–{r['granum_ci95_hi']:.2f}) | {e} | {d} | {r['steady_at_s']} | {r['simulated_s']} | {r['wall_s']}{'*' if r['restarted'] else ''} ({r['threads']}) |")
+lines.append("")
+lines.append("\\* resumed from a checkpoint: the wall time of the last part only.")
 open(os.path.join(here, "validation.md"), "w").write("\n".join(lines) + "\n")
 print("\n".join(lines))
