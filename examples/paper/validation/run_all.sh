@@ -3,7 +3,7 @@
 # point (or the pour) interrupted after a checkpoint continues from its newest checkpoint (bit for bit).
 #   run_all.sh GRANUM RUNS_DIR [threads]
 # Pours the tilted (45 deg) steel drum once (RUNS_DIR/full_t_steel/bed.gck), then runs Table 8 points (D, E on the
-# tilted drum, A, B at the calibrated 0.15, 0.36) and Table 7 corners (A, B on the vertical drum, from
+# tilted drum, A, B at the calibrated 0.15, 0.36: the centre and the four factorial corners) and Table 7 corners (A, B on the vertical drum, from
 # RUNS_DIR/full_v_steel/bed.gck, poured as README.md says). Each point's log is RUNS_DIR/<name>.out.
 set -uo pipefail
 granum=$1; runs=$2; threads=${3:-1}
@@ -47,3 +47,7 @@ point45 t8_D045_E015 0.45 0.15
 point90 t7_A015_B015 0.15 0.15
 point90 t7_A045_B045 0.45 0.45
 point45 t8_D015_E015 0.15 0.15
+point45 t8_D015_E045 0.15 0.45
+point45 t8_D045_E045 0.45 0.45
+point90 t7_A045_B015 0.45 0.15
+point90 t7_A015_B045 0.15 0.45
