@@ -49,6 +49,10 @@ granum_module(analysis DEPENDS granum_geometry granum_io)
 granum_module(output DEPENDS granum_geometry granum_io)
 granum_module(study DEPENDS granum_io)
 granum_module(trace DEPENDS granum_study granum_campaign)  # campaign: the run farm of simulation-backed traces
+# In a unity build the two statistics modules are each one unit: most of their compile time is instantiating the
+# same Eigen decompositions and matrix products (and Boost.Math's special functions) in every unit; the study module
+# as one unit took 55 % of the CPU time of its five default units (g++ 12, -O3).
+set_target_properties(granum_study granum_trace PROPERTIES UNITY_BUILD_BATCH_SIZE 0)
 granum_module(engine DEPENDS granum_geometry granum_analysis granum_output)
 granum_module(scenario DEPENDS granum_engine)
 granum_module(run DEPENDS granum_scenario)
@@ -156,13 +160,25 @@ add_library(granum_sdk_closed OBJECT "${sdk_closed}")
 target_link_libraries(granum_sdk_closed PRIVATE granum_sdk_headers granum_warnings)
 set_target_properties(granum_sdk_closed PROPERTIES UNITY_BUILD OFF)
 
-file(GLOB cli_sources CONFIGURE_DEPENDS app/*.cpp)
-add_executable(granum_cli ${cli_sources})
-set_target_properties(granum_cli PROPERTIES OUTPUT_NAME granum RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
-                      INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
-target_link_libraries(granum_cli PRIVATE granum_internal nlohmann_json::nlohmann_json granum_warnings)
-target_compile_definitions(granum_cli PRIVATE
+# The executable's commands (framework/app/: one argv parser, each command turning its arguments into a library
+# request) are a static library, so that the statistics commands' unit tests link them against the static modules
+# (tests/CMakeLists.txt); granum_main.cpp alone makes the executable. The library links no granum library itself:
+# the executable adds libgranum, a test the modules.
+file(GLOB app_sources CONFIGURE_DEPENDS app/*.cpp)
+list(FILTER app_sources EXCLUDE REGEX "/granum_main\\.cpp$")
+add_library(granum_app STATIC ${app_sources})
+target_include_directories(granum_app PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/app"
+                           PRIVATE "${GRANUM_INCLUDE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/include")
+target_link_libraries(granum_app PUBLIC Eigen3::Eigen fmt::fmt spdlog::spdlog tomlplusplus::tomlplusplus Boost::boost
+                                        nlohmann_json::nlohmann_json
+                      PRIVATE granum_warnings)
+target_compile_definitions(granum_app PRIVATE
   GRANUM_BUILD_PLUGIN_DIR="${GRANUM_BUILD_PLUGIN_DIR}"
   GRANUM_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${GRANUM_PLUGIN_INSTALL_DIR}"
   GRANUM_SOURCE_SHARE_DIR="${CMAKE_SOURCE_DIR}/share"
   GRANUM_INSTALL_SHARE_DIR="${CMAKE_INSTALL_PREFIX}/${GRANUM_SHARE_INSTALL_DIR}")
+
+add_executable(granum_cli app/granum_main.cpp)
+set_target_properties(granum_cli PROPERTIES OUTPUT_NAME granum RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
+                      INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+target_link_libraries(granum_cli PRIVATE granum_app granum_internal nlohmann_json::nlohmann_json granum_warnings)

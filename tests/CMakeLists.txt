@@ -13,9 +13,13 @@ if(GRANUM_FUZZ)
   add_compile_options(-fno-sanitize=fuzzer-no-link -O0)
 endif()
 
-# One Catch2 main for every test executable (CATCH_CONFIG_MAIN only there).
+# One Catch2 main for every test executable (CATCH_CONFIG_MAIN only there). -O1: this one unit holds the whole
+# header-only Catch2 implementation (24 s of CPU at -O3), none of which is timed by a test.
 add_library(granum_catch_main OBJECT main.cpp)
 target_link_libraries(granum_catch_main PUBLIC Catch2::Catch2)
+if(NOT GRANUM_FUZZ)
+  target_compile_options(granum_catch_main PRIVATE -O1)
+endif()
 
 set(GRANUM_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 set(GRANUM_SHARE_DIR "${CMAKE_SOURCE_DIR}/share")  # the paper's tables: share/data/paper/
@@ -42,19 +46,30 @@ function(granum_unit_test module)
                        PROPERTIES LABELS "unit;${module}")
 endfunction()
 
-foreach(m core io geometry analysis output study trace scenario campaign)
+foreach(m core io geometry analysis output scenario campaign)
   granum_unit_test(${m})
 endforeach()
+# The study and trace tests also drive `granum study ...` and `granum trace ...` in-process, through the
+# executable's command library (framework/app/), to check its option handling, messages and exit codes.
+granum_unit_test(study granum_app)
+granum_unit_test(trace granum_app)
+# The executable's argv parser, alone (the app library before the io module it reads numbers with).
+add_executable(test_app unit/app/test_arguments.cpp $<TARGET_OBJECTS:granum_catch_main>)
+target_link_libraries(test_app PRIVATE granum_app granum_io Catch2::Catch2 granum_warnings)
+catch_discover_tests(test_app TEST_PREFIX "app: " EXTRA_ARGS --warn NoTests PROPERTIES LABELS "unit;app")
 # The engine's verification tests drive the shipped contact laws, walls and integrators in-process (published by
 # their plugins: granum_plugin_library()).
 granum_unit_test(engine granum_laws_hertz_mindlin granum_laws_rolling granum_laws_linear_coulomb granum_laws_cohesion granum_walls_drum
                  granum_walls_plane granum_walls_stl granum_integrators_euler granum_integrators_velocity_verlet)
-# A unity build (CMAKE_UNITY_BUILD=ON, as CI's scripts use) merges a target's files into a few; the trace tests'
-# files each define their own helpers of the same names (trace(), find()) in anonymous namespaces, which then
-# collide: that target is compiled file by file.
-if(TARGET test_trace)
-  set_target_properties(test_trace PROPERTIES UNITY_BUILD OFF)
-endif()
+# A unity build (CMAKE_UNITY_BUILD=ON, as CI's scripts use) merges a target's files: each test file keeps its helpers
+# in a namespace of its own (test_<file>_cases), so same-named helpers of two files do not collide. The statistics
+# tests are merged into few, large units: their costly part is instantiating the same Eigen decompositions and
+# products, once per unit (a whole module in one unit compiled in 55 % of the CPU time of its five default units).
+foreach(t test_study test_trace)
+  if(TARGET ${t})
+    set_target_properties(${t} PROPERTIES UNITY_BUILD_BATCH_SIZE 24)
+  endif()
+endforeach()
 if(GRANUM_FUZZ)
   foreach(t test_engine test_study test_trace)
     if(TARGET ${t})

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <fstream>
 
+#include "arguments.hpp"
 #include "cli_common.hpp"
 #include "granum/campaign/study_file.hpp"
 #include "granum/core/atomic_file.hpp"
@@ -15,7 +16,7 @@
 #include "granum/scenario/core_reference.hpp"
 #include "granum/study/joint.hpp"
 #include "granum/trace/simulation_trace.hpp"
-#include "granum/trace/trace_cli.hpp"
+#include "granum/trace/trace_spec.hpp"
 
 namespace granum::cli {
 
@@ -140,25 +141,46 @@ bool resolve_kind(std::string& kind) {
 
 }  // namespace
 
-int cmd_plugins(Args& a) {
+int cmd_plugins(const std::vector<std::string>& args) {
+  OptionSpec spec;
+  spec.flags = {"markdown", "help"};
+  spec.short_names = {{"-h", "help"}};
+  spec.max_positionals = 3;  // show KIND NAME
+  Arguments a;
+  try {
+    a = Arguments::parse(args, spec, "plugins");
+    const auto& p = a.positionals();
+    const bool show = !p.empty() && p.front() == "show";
+    if ((a.has("markdown") && p.size() > 1) || (!show && p.size() > 1))
+      throw ArgumentError(fmt::format("unexpected argument '{}'", p.back()));
+  } catch (const ArgumentError& e) {
+    fmt::print(stderr, "granum plugins: error: {}\n", e.what());
+    return kBadInput;
+  }
+  if (a.has("help")) {
+    fmt::print("usage: granum plugins [KIND] | plugins show KIND NAME | plugins show TABLE | plugins --markdown [FILE]\n"
+               "  TABLE: a table of the core (simulation, checkpoint, checks, start, plugins, materials) or an input\n"
+               "         file other than a scenario (study-file, trace-file, sim-trace-file, joint-file,\n"
+               "         seed-catalogue)\n");
+    return kOk;
+  }
+  const std::vector<std::string>& pos = a.positionals();
   auto rt = make_runtime();
   std::vector<std::string> errors;
   rt->loader().load_all(&errors);
   const Registry& reg = rt->registry();
-  if (!a.done() && a.peek() == "--markdown") {
-    a.next();
+  if (a.has("markdown")) {  // --markdown [FILE]
     const std::string text = markdown(reg);
-    if (a.done()) {
+    if (pos.empty()) {
       fmt::print("{}", text);
     } else {
-      write_file_atomically(a.next(), text);
+      write_file_atomically(pos.front(), text);
     }
     return errors.empty() ? kOk : kBadInput;
   }
-  if (!a.done() && a.peek() == "show") {
-    a.next();
-    if (a.items.size() - a.pos == 1) {  // a core table: granum plugins show simulation
-      const std::string table = a.next();
+  if (!pos.empty() && pos.front() == "show") {
+    if (pos.size() == 2) {  // a core table: granum plugins show simulation
+      const std::string table = pos[1];
       std::vector<std::string> tables;
       std::vector<CoreSection> sections = core_sections();
       for (CoreSection& f : input_files()) sections.push_back(std::move(f));
@@ -175,12 +197,12 @@ int cmd_plugins(Args& a) {
                  m.empty() ? "" : " (did you mean '" + m + "'?)", fmt::join(tables, ", "));
       return kBadInput;
     }
-    if (a.items.size() - a.pos < 2) {
+    if (pos.size() < 3) {
       fmt::print(stderr, "usage: granum plugins show KIND NAME | granum plugins show TABLE (simulation, checks, ...)\n");
       return kBadInput;
     }
-    std::string kind = a.next();
-    const std::string name = a.next();
+    std::string kind = pos[1];
+    const std::string name = pos[2];
     if (!resolve_kind(kind)) return kBadInput;
     for (Kind k : all_kinds()) {
       if (kind != to_string(k)) continue;
@@ -215,14 +237,7 @@ int cmd_plugins(Args& a) {
                kind);
     return kBadInput;
   }
-  std::string only = a.done() ? "" : a.next();
-  if (only == "--help" || only == "-h") {
-    fmt::print("usage: granum plugins [KIND] | plugins show KIND NAME | plugins show TABLE | plugins --markdown [FILE]\n"
-               "  TABLE: a table of the core (simulation, checkpoint, checks, start, plugins, materials) or an input\n"
-               "         file other than a scenario (study-file, trace-file, sim-trace-file, joint-file,\n"
-               "         seed-catalogue)\n");
-    return kOk;
-  }
+  std::string only = pos.empty() ? "" : pos.front();
   if (!only.empty() && !resolve_kind(only)) return kBadInput;
   for (Kind k : all_kinds()) {
     if (!only.empty() && only != to_string(k)) continue;

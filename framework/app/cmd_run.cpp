@@ -5,6 +5,7 @@
 
 #include <cstdio>
 
+#include "arguments.hpp"
 #include "cli_common.hpp"
 #include "granum/run/run_scenario.hpp"
 
@@ -28,56 +29,56 @@ void print_report(const run::RunReport& r) {
   fmt::print("run folder: {}\n", r.dir.string());
 }
 
-}  // namespace
+OptionSpec run_options(bool check_only) {
+  OptionSpec spec;
+  spec.valued = {"output", "threads"};
+  if (!check_only) spec.valued.insert(spec.valued.end(), {"bed", "restart"});
+  spec.repeatable = {"set"};
+  spec.flags = {"force", "help"};
+  spec.short_names = {{"-o", "output"}, {"-h", "help"}};
+  return spec;
+}
 
-int cmd_run(Args& a, bool check_only, spdlog::logger& log) {
+// 0 means every usable CPU; the range is checked here so that a typo does not start 99999 threads.
+int thread_count(const Arguments& a) {
+  const auto t = try_integer(a.value("threads"));
+  if (!t || *t < 0 || *t > 1024)
+    throw ConfigError(SourceLocation{"cli", 0, 0}, "--threads", "expected an integer from 0 (all usable CPUs) to 1024");
+  return static_cast<int>(*t);
+}
+
+run::RunOptions run_options_of(const std::vector<std::string>& args, const Arguments& a) {
   run::RunOptions opt;
   opt.command_line = "granum";
-  for (const auto& item : a.items) opt.command_line += " " + item;
-  while (!a.done()) {
-    const std::string s = a.next();
-    auto value = [&](const char* o) {
-      if (a.done()) throw ConfigError(SourceLocation{"cli", 0, 0}, o, std::string("missing value after ") + o);
-      return a.next();
-    };
-    if (s == "--help" || s == "-h") {
-      run_usage(stdout);
-      return kOk;
-    }
-    if (s == "--set") {
-      opt.overrides.push_back(parse_override(value("--set")));
-    } else if (s.rfind("--set=", 0) == 0) {
-      opt.overrides.push_back(parse_override(s.substr(6)));
-    } else if (s == "--bed" && !check_only) {
-      // the same as --set start.bed="BED", as an absolute path (a --set path is relative to the scenario)
-      const std::string bed = fs::absolute(value("--bed")).lexically_normal().string();
-      opt.overrides.push_back({"start.bed", nlohmann::json(bed).dump()});
-    } else if (s == "--output" || s == "-o") {
-      opt.output = value("--output");
-    } else if (s == "--restart" && !check_only) {
-      opt.restart = value("--restart");
-    } else if (s == "--force") {
-      opt.force = true;
-    } else if (s == "--threads") {
-      const std::string v = value("--threads");
-      try {
-        opt.threads = std::stoi(v);
-      } catch (...) {
-        opt.threads = -2;
-      }
-      if (opt.threads < 0 || opt.threads > 1024)
-        throw ConfigError(SourceLocation{"cli", 0, 0}, "--threads", "expected an integer from 0 (all usable CPUs) to 1024");
-    } else if (!s.empty() && s[0] == '-') {
-      fmt::print(stderr, "granum: unknown option '{}'\n", s);
-      run_usage();
-      return kBadInput;
-    } else if (opt.scenario.empty()) {
-      opt.scenario = s;
-    } else {
-      fmt::print(stderr, "granum: more than one scenario given ('{}', '{}')\n", opt.scenario, s);
-      return kBadInput;
-    }
+  for (const auto& item : args) opt.command_line += " " + item;
+  for (const auto& s : a.values("set")) opt.overrides.push_back(parse_override(s));
+  // --bed BED: the same as --set start.bed="BED", as an absolute path (a --set path is relative to the scenario)
+  if (a.has("bed"))
+    opt.overrides.push_back({"start.bed", nlohmann::json(fs::absolute(a.value("bed")).lexically_normal().string()).dump()});
+  opt.output = a.value("output");
+  opt.restart = a.value("restart");
+  opt.force = a.has("force");
+  if (a.has("threads")) opt.threads = thread_count(a);
+  if (!a.positionals().empty()) opt.scenario = a.positionals().front();
+  return opt;
+}
+
+}  // namespace
+
+int cmd_run(const std::vector<std::string>& args, bool check_only, spdlog::logger& log) {
+  Arguments a;
+  try {
+    a = Arguments::parse(args, run_options(check_only), check_only ? "check" : "run");
+  } catch (const ArgumentError& e) {
+    fmt::print(stderr, "granum {}: error: {}\n", check_only ? "check" : "run", e.what());
+    run_usage();
+    return kBadInput;
   }
+  if (a.has("help")) {
+    run_usage(stdout);
+    return kOk;
+  }
+  const run::RunOptions opt = run_options_of(args, a);
   if (opt.scenario.empty() && opt.restart.empty()) {
     run_usage();
     return kBadInput;

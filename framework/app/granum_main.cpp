@@ -1,4 +1,5 @@
-// `granum`: a thin command line over libgranum. Exit codes: 0 ok, 2 bad input, 3 runtime failure.
+// `granum`: a thin command line over libgranum. Exit codes: 0 ok, 2 bad input, 3 runtime failure. Each command
+// reads its arguments with the one parser (arguments.hpp) into the library's request structs and calls the library.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -8,14 +9,13 @@
 #include <unistd.h>
 #include <iostream>
 
+#include "arguments.hpp"
 #include "cli_common.hpp"
 #include "granum/campaign/mpi_context.hpp"
 #include "granum/core/malloc_policy.hpp"
 #include "granum/diagnostics.hpp"
 #include "granum/engine/build_isa.hpp"
 #include "granum/registry/plugin_isa.hpp"
-#include "granum/study/study_cli.hpp"
-#include "granum/trace/trace_cli.hpp"
 #include "granum/version.hpp"
 
 namespace {
@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
     execv("/proc/self/exe", argv);  // returns only on failure: then go on with the default policy
   }
   pin_malloc_mmap_threshold();
-  cli::Args a;
+  std::vector<std::string> items;
   std::string level = "info";
   for (int i = 1; i < argc; ++i) {
     std::string s = argv[i];
@@ -66,13 +66,14 @@ int main(int argc, char** argv) {
       if (level == "warning") level = "warn";
       continue;
     }
-    a.items.push_back(s);
+    items.push_back(s);
   }
-  if (a.done()) {
+  if (items.empty()) {
     usage(stderr);
     return cli::kBadInput;
   }
-  const std::string cmd = a.next();
+  const std::string cmd = items.front();
+  const std::vector<std::string> rest(items.begin() + 1, items.end());
   try {
     if (cmd == "--version" || cmd == "version") {
       fmt::print("granum {}\nplugin ABI: {}\nengine build: {} ({})\nplugin builds: {} where a plugin has ISA variants\n",
@@ -84,26 +85,23 @@ int main(int argc, char** argv) {
       usage(stdout);
       return cli::kOk;
     }
-    if (cmd == "plugins") return cli::cmd_plugins(a);
+    if (cmd == "plugins") return cli::cmd_plugins(rest);
     if (cmd == "run" || cmd == "check") {
       auto log = cli::make_logger(level);
-      return cli::cmd_run(a, cmd == "check", *log);
+      return cli::cmd_run(rest, cmd == "check", *log);
     }
-    if (cmd == "study" && !a.done() && a.peek() == "run") {
-      a.next();
-      return cli::cmd_study_run(a);
-    }
-    if (cmd == "study") {
-      std::vector<std::string> rest(a.items.begin() + static_cast<long>(a.pos), a.items.end());
-      return study::run_study_cli(rest);
-    }
+    if (cmd == "study" && !rest.empty() && rest.front() == "run")
+      return cli::cmd_study_run(std::vector<std::string>(rest.begin() + 1, rest.end()));
+    if (cmd == "study") return cli::cmd_study(rest);
     if (cmd == "trace") {
-      std::vector<std::string> rest(a.items.begin() + static_cast<long>(a.pos), a.items.end());
       campaign::MpiSession mpi;  // a simulation-backed trace deals its runs over the ranks under mpirun
-      return mpi.guard([&rest] { return trace::run_trace_cli(rest); });
+      return mpi.guard([&rest] { return cli::cmd_trace(rest); });
     }
     fmt::print(stderr, "granum: unknown command '{}'\n\n", cmd);
     usage(stderr);
+    return cli::kBadInput;
+  } catch (const cli::ArgumentError& e) {
+    fmt::print(stderr, "granum {}: error: {}\n", cmd, e.what());
     return cli::kBadInput;
   } catch (const ConfigError& e) {
     std::cerr << e.diagnostics().str();

@@ -3,8 +3,7 @@ add_subdirectory(${CMAKE_SOURCE_DIR}/tests/plugins ${CMAKE_BINARY_DIR}/test_plug
 
 file(GLOB srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 add_executable(test_integration ${srcs} $<TARGET_OBJECTS:granum_catch_main>)
-# file by file also in a unity build: its files define same-named helpers (Cli, Outcome, ...) in anonymous namespaces
-set_target_properties(test_integration PROPERTIES UNITY_BUILD OFF)
+# In a unity build its files are merged like the unit tests' (each file's helpers in a namespace of its own).
 target_link_libraries(test_integration PRIVATE granum_internal Catch2::Catch2 nlohmann_json::nlohmann_json granum_warnings
                       granum_laws_hertz_mindlin granum_laws_rolling granum_walls_drum granum_walls_plane
                       granum_integrators_euler granum_integrators_velocity_verlet)  # test_plugin_isa: in-process

@@ -13,6 +13,9 @@
 
 namespace fs = std::filesystem;
 
+// Everything of this file in its own namespace: the unity build merges the test files of a target, whose
+// helpers may share names.
+namespace test_bad_scenarios_cases {
 namespace {
 
 struct Outcome {
@@ -134,3 +137,5 @@ TEST_CASE("a derived wall of another type replaces the base's table, of the same
   CHECK(typo.code == 2);
   CHECK_THAT(typo.err, Catch::Contains(":3:1: error: walls.drum.rmp: unknown key") && Catch::Contains("did you mean 'rpm'"));
 }
+
+}  // namespace test_bad_scenarios_cases

@@ -14,6 +14,9 @@
 using namespace granum;
 namespace fs = std::filesystem;
 
+// Everything of this file in its own namespace: the unity build merges the test files of a target, whose
+// helpers may share names.
+namespace test_clump_shapes_cases {
 namespace {
 
 std::vector<ShapeLibraryEntry> shapes_of(const std::string& shape_tables, const fs::path& dir) {
@@ -115,3 +118,5 @@ sizes = [{ length = 7.0e-3, width = 2.2e-3, thickness = 1.7e-3, fraction = 3.0 }
                       "thickness = 1.0e-3\nper_row = 4\n", d),
              Catch::Contains("must be odd"));
 }
+
+}  // namespace test_clump_shapes_cases

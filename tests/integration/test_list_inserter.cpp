@@ -15,6 +15,9 @@
 using namespace granum;
 namespace fs = std::filesystem;
 
+// Everything of this file in its own namespace: the unity build merges the test files of a target, whose
+// helpers may share names.
+namespace test_list_inserter_cases {
 namespace {
 
 // Two 4 mm wheat spheres, no gravity, no walls: what a collision test needs and nothing else.
@@ -171,3 +174,5 @@ position = [0.0, 0.0, 0.0]
     CHECK_THAT(e, Catch::Contains("give exactly one of bodies and file"));
   }
 }
+
+}  // namespace test_list_inserter_cases

@@ -13,6 +13,9 @@
 
 namespace fs = std::filesystem;
 
+// Everything of this file in its own namespace: the unity build merges the test files of a target, whose
+// helpers may share names.
+namespace test_material_library_cases {
 namespace {
 
 // The demo drum with its wheat and steel taken from the library instead of its own numbers.
@@ -68,3 +71,5 @@ TEST_CASE("a library material that does not exist is refused at its from key wit
   }
   fs::remove_all(d);
 }
+
+}  // namespace test_material_library_cases

@@ -19,6 +19,9 @@
 using namespace granum;
 namespace fs = std::filesystem;
 
+// Everything of this file in its own namespace: the unity build merges the test files of a target, whose
+// helpers may share names.
+namespace test_plugin_isa_cases {
 namespace {
 
 const fs::path kPluginDir = GRANUM_BUILD_PLUGIN_DIR;
@@ -254,3 +257,5 @@ TEST_CASE("a drum turned with the AVX2 build ends in the baseline's state bit fo
   const auto sb = drum_state(avx2.make("hertz_mindlin", "cdt"));
   CHECK(same_bits(sa, sb));
 }
+
+}  // namespace test_plugin_isa_cases

@@ -11,6 +11,9 @@
 
 namespace fs = std::filesystem;
 
+// Everything of this file in its own namespace: the unity build merges the test files of a target, whose
+// helpers may share names.
+namespace test_run_contract_cases {
 namespace {
 
 fs::path temp_dir(const std::string& name) { return granum::test::fresh_temp_dir("granum_test_contract_" + name); }
@@ -225,3 +228,5 @@ TEST_CASE("a run of no steps and an infinite parameter are refused at their key 
   }
   fs::remove_all(d);
 }
+
+}  // namespace test_run_contract_cases

@@ -42,6 +42,9 @@
 namespace fs = std::filesystem;
 using namespace granum;
 
+// Everything of this file in its own namespace: the unity build merges the test files of a target, whose
+// helpers may share names.
+namespace test_schema_corpus_cases {
 namespace {
 
 // ------------------------------------------------------------------------------------------------ helpers
@@ -792,3 +795,5 @@ TEST_CASE("schema corpus: a bad CSV for `granum study fit` exits 2 with the cell
   }
   fs::remove_all(dir);
 }
+
+}  // namespace test_schema_corpus_cases

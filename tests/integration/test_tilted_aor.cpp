@@ -18,6 +18,9 @@
 
 namespace fs = std::filesystem;
 
+// Everything of this file in its own namespace: the unity build merges the test files of a target, whose
+// helpers may share names.
+namespace test_tilted_aor_cases {
 namespace {
 
 std::string slurp(const fs::path& p) {
@@ -72,3 +75,5 @@ TEST_CASE("tilted demo drum: the AOR next to the base rises with the wall fricti
   }
   fs::remove_all(d);
 }
+
+}  // namespace test_tilted_aor_cases

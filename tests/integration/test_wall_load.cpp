@@ -19,6 +19,9 @@
 namespace fs = std::filesystem;
 using granum::kPi;
 
+// Everything of this file in its own namespace: the unity build merges the test files of a target, whose
+// helpers may share names.
+namespace test_wall_load_cases {
 namespace {
 
 struct Run {
@@ -103,3 +106,5 @@ TEST_CASE("wall_load: the drive torque of a turning drum balances the moment of 
   if (!reduced) CHECK(-drive == Approx(weight).epsilon(0.02));
   CHECK(r["load.drum.drive_power_mean_W"].get<double>() > 0);
 }
+
+}  // namespace test_wall_load_cases

@@ -16,6 +16,9 @@
 
 namespace fs = std::filesystem;
 
+// Everything of this file in its own namespace: the unity build merges the test files of a target, whose
+// helpers may share names.
+namespace test_warm_start_cases {
 namespace {
 
 fs::path temp_dir(const std::string& name) { return granum::test::fresh_temp_dir("granum_test_warm_" + name); }
@@ -247,3 +250,5 @@ model = "quadratic"
   CHECK(slurp(d / "log3.txt").find("another study file, base scenario or --set list") != std::string::npos);
   fs::remove_all(d);
 }
+
+}  // namespace test_warm_start_cases

@@ -29,6 +29,9 @@
 using namespace granum;
 namespace fs = std::filesystem;
 
+// Everything of this file in its own namespace: the unity build merges the test files of a target, whose
+// helpers may share names.
+namespace test_wheat_drum_cases {
 namespace {
 
 fs::path temp_dir(const std::string& name) {
@@ -339,3 +342,5 @@ height = 0.045
                    d / "log_ok.txt") == 0);
   fs::remove_all(d);
 }
+
+}  // namespace test_wheat_drum_cases

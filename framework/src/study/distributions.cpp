@@ -3,8 +3,10 @@
 #include <cmath>
 #include <limits>
 
+#include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/distributions/fisher_f.hpp>
 #include <boost/math/distributions/students_t.hpp>
+#include <boost/math/special_functions/digamma.hpp>
 
 #include "granum/core/types.hpp"
 
@@ -36,5 +38,17 @@ double t_critical_two_sided(double alpha, double df) {
   if (!ok(df) || !(alpha > 0 && alpha < 1)) return kNaN;
   return boost::math::quantile(boost::math::complement(boost::math::students_t_distribution<double>(df), alpha / 2));
 }
+
+double chi2_cdf(double x, double df) { return boost::math::cdf(boost::math::chi_squared_distribution<double>(df), x); }
+
+double chi2_upper_tail(double x, double df) {
+  return boost::math::cdf(boost::math::complement(boost::math::chi_squared_distribution<double>(df), x));
+}
+
+double chi2_quantile(double p, double df) {
+  return boost::math::quantile(boost::math::chi_squared_distribution<double>(df), p);
+}
+
+double digamma(double x) { return boost::math::digamma(x); }
 
 }  // namespace granum::study

@@ -6,9 +6,9 @@
 #include <cmath>
 
 #include <Eigen/Eigenvalues>
-#include <boost/math/distributions/chi_squared.hpp>
 #include <fmt/format.h>
 
+#include "granum/study/distributions.hpp"
 #include "granum/study/random.hpp"
 
 namespace granum::study {
@@ -52,7 +52,7 @@ ProfileLikelihood profile(const CalibrationProblem& pb, const PosteriorResult& p
   }
   double lmax = ll(post.map);
   for (double b : best) lmax = std::max(lmax, b);
-  p.threshold = boost::math::quantile(boost::math::chi_squared_distribution<double>(1.0), level);
+  p.threshold = chi2_quantile(level, 1.0);
   for (double b : best) p.deviance.push_back(std::max(0.0, 2 * (lmax - b)));
   // Interval: from the first to the last node under the threshold, crossings interpolated linearly.
   int first = -1, last = -1;

@@ -8,7 +8,6 @@
 #include <cmath>
 #include <limits>
 
-#include <boost/math/special_functions/digamma.hpp>
 #include <fmt/format.h>
 
 #include "granum/study/distributions.hpp"
@@ -123,7 +122,7 @@ Heteroscedasticity check_heteroscedasticity(const TraceData& d, const SurrogateM
     const double nu = static_cast<double>(d.rows_of(conds[static_cast<std::size_t>(c)]).size()) - 1;
     const double s2 = std::max(sd[static_cast<std::size_t>(c)] * sd[static_cast<std::size_t>(c)], floor_var);
     fx.row(c) = features(d.conditions.row(conds[static_cast<std::size_t>(c)]).transpose()).transpose();
-    fy(c) = std::log(s2) - (boost::math::digamma(nu / 2) - std::log(nu / 2));
+    fy(c) = std::log(s2) - (study::digamma(nu / 2) - std::log(nu / 2));
     fw(c) = std::sqrt(nu);
   }
   const LinearFit vf = fit_linear(fw.asDiagonal() * fx, fw.cwiseProduct(fy));

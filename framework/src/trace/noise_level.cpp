@@ -4,9 +4,9 @@
 // sd known from elsewhere (repeatability runs, the instrument) does not grow: SS_PE / sigma^2 is chi2 on df_PE.
 #include <cmath>
 
-#include <boost/math/distributions/chi_squared.hpp>
 #include <fmt/format.h>
 
+#include "granum/study/distributions.hpp"
 #include "trace/robust_internal.hpp"
 
 namespace granum::trace::detail {
@@ -23,9 +23,8 @@ NoiseCheck check_noise_level(const LackOfFit& pure_error, double declared_sd, do
   c.checked = true;
   c.sd = std::sqrt(pure_error.ss_pure_error / c.df);
   c.chi2 = pure_error.ss_pure_error / (declared_sd * declared_sd);
-  const boost::math::chi_squared dist(c.df);
-  c.p_value = boost::math::cdf(boost::math::complement(dist, c.chi2));
-  c.p_below = boost::math::cdf(dist, c.chi2);
+  c.p_value = study::chi2_upper_tail(c.chi2, c.df);
+  c.p_below = study::chi2_cdf(c.chi2, c.df);
   c.exceeds = c.p_value < alpha;
   c.below = c.p_below < alpha;
   c.message = fmt::format("{} sd {:.4g} vs declared noise sd {:.4g}: chi2 = {:.4g} on {:g} df, p = {:.3g}", what, c.sd,

@@ -7,7 +7,7 @@
 
 #include "granum/config/toml.hpp"
 #include "granum/config/validate.hpp"
-#include "granum/trace/trace_cli.hpp"
+#include "granum/trace/trace_spec.hpp"
 
 namespace granum::trace {
 

@@ -5,9 +5,9 @@
 #include <functional>
 #include <limits>
 
-#include <boost/math/distributions/chi_squared.hpp>
 
 #include "granum/core/types.hpp"
+#include "granum/study/distributions.hpp"
 
 namespace granum::trace {
 
@@ -29,7 +29,7 @@ double chi2_1_pvalue(double x) {
 }
 
 double chi2_1_quantile(double level) {
-  return boost::math::quantile(boost::math::chi_squared(1.0), level);
+  return study::chi2_quantile(level, 1.0);
 }
 
 VariantFit fit_variant(const Variant& v, const Eigen::VectorXd& y, const std::vector<int>& rows) {

@@ -6,12 +6,12 @@
 #include <sstream>
 
 #include "granum/io/json_file.hpp"
-#include "granum/study/study_cli.hpp"
+#include "commands.hpp"
 #include "cli_test_helpers.hpp"
 #include "paper_data_dir.hpp"
 #include "rsm_test_helpers.hpp"
 
-using granum::study::run_study_cli;
+using granum::cli::cmd_study;
 namespace fs = std::filesystem;
 
 namespace {
@@ -36,7 +36,7 @@ TEST_CASE("study fit prints and writes the fit summary, canonical analysis and p
   granum::test::Capture cap;
   const fs::path d = rsm_cli_dir();
   const std::string out = (d / "t7.json").string();
-  REQUIRE(run_study_cli({"fit", granum::test::kPaper + "table7_ccd_particle_particle.csv", "--factors", "A,B",
+  REQUIRE(cmd_study({"fit", granum::test::kPaper + "table7_ccd_particle_particle.csv", "--factors", "A,B",
                          "--response", "rep1_deg,rep2_deg,rep3_deg,rep4_deg", "--predict", "A=0.3,B=0.2",
                          "--predict", "B=0.36,A=0.15", "--confirm-runs", "3", "--json", out}) == 0);
   const auto j = granum::io::read_json(out);
@@ -72,7 +72,7 @@ TEST_CASE("study fit prints and writes the fit summary, canonical analysis and p
   CHECK_THAT(cap.out.str(), Catch::Contains("PI of one new run"));
 
   // A linear model: no canonical analysis, and the JSON says why.
-  REQUIRE(run_study_cli({"fit", granum::test::kPaper + "table7_ccd_particle_particle.csv", "--factors", "A,B",
+  REQUIRE(cmd_study({"fit", granum::test::kPaper + "table7_ccd_particle_particle.csv", "--factors", "A,B",
                          "--response", "average_deg", "--model", "linear", "--json", (d / "lin.json").string()}) == 0);
   const auto jl = granum::io::read_json(d / "lin.json");
   CHECK(jl["canonical"]["available"] == false);
@@ -84,7 +84,7 @@ TEST_CASE("study fit warns when replicate columns are sub-samples of one run", "
   granum::test::Capture cap;
   const fs::path d = rsm_cli_dir();
   write_replicate_table(d / "pseudo.csv", 0.5, 0.05, 3);
-  REQUIRE(run_study_cli({"fit", (d / "pseudo.csv").string(), "--factors", "A,B", "--response", "r1,r2,r3,r4",
+  REQUIRE(cmd_study({"fit", (d / "pseudo.csv").string(), "--factors", "A,B", "--response", "r1,r2,r3,r4",
                          "--replicates", "all", "--json", (d / "p.json").string()}) == 0);
   const auto j = granum::io::read_json(d / "p.json");
   REQUIRE(j.contains("pseudo_replication"));
@@ -111,7 +111,7 @@ TEST_CASE("study fit warns when replicate columns are sub-samples of one run", "
     }
   }
   cap.err.str("");
-  REQUIRE(run_study_cli({"fit", (d / "long.csv").string(), "--factors", "A,B", "--response", "y", "--average-by", "run",
+  REQUIRE(cmd_study({"fit", (d / "long.csv").string(), "--factors", "A,B", "--response", "y", "--average-by", "run",
                          "--json", (d / "l.json").string()}) == 0);
   const auto jl = granum::io::read_json(d / "l.json");
   CHECK(jl["n"] == 13);
@@ -123,7 +123,7 @@ TEST_CASE("study fit warns when replicate columns are sub-samples of one run", "
   // Independent replicates (no run effect): no warning.
   write_replicate_table(d / "indep.csv", 0.0, 0.5, 5);
   cap.err.str("");
-  REQUIRE(run_study_cli({"fit", (d / "indep.csv").string(), "--factors", "A,B", "--response", "r1,r2,r3,r4",
+  REQUIRE(cmd_study({"fit", (d / "indep.csv").string(), "--factors", "A,B", "--response", "r1,r2,r3,r4",
                          "--replicates", "all", "--json", (d / "i.json").string()}) == 0);
   const auto ji = granum::io::read_json(d / "i.json");
   CHECK(ji["pseudo_replication"]["p_value"].get<double>() >= 0.01);
@@ -137,7 +137,7 @@ TEST_CASE("study fit --predict: bad points exit with 2", "[cli][fit]") {
   auto fit_with = [&](std::vector<std::string> extra) {
     std::vector<std::string> a{"fit", src, "--factors", "A,B", "--response", "average_deg"};
     a.insert(a.end(), extra.begin(), extra.end());
-    return run_study_cli(a);
+    return cmd_study(a);
   };
   CHECK(fit_with({"--predict", "A=0.3,Q=0.2"}) == 2);
   CHECK_THAT(cap.err.str(), Catch::Contains("--predict: 'Q' is not one of the factors"));

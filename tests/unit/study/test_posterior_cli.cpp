@@ -9,12 +9,12 @@
 #include <unistd.h>
 
 #include "granum/io/json_file.hpp"
-#include "granum/study/study_cli.hpp"
+#include "commands.hpp"
 #include "cli_test_helpers.hpp"
 #include "reduced_size.hpp"
 #include "paper_data_dir.hpp"
 
-using granum::study::run_study_cli;
+using granum::cli::cmd_study;
 namespace fs = std::filesystem;
 
 namespace {
@@ -28,7 +28,7 @@ TEST_CASE("study posterior: the paper's 90° calibration through the CLI", "[cli
   Capture cap;
   const fs::path d = temp_dir();
   const std::string out = (d / "post.json").string();
-  REQUIRE(run_study_cli({"posterior", kExample + "out/table9_fit.json", "--data", kPaper + "table1_measured_aor.csv",
+  REQUIRE(cmd_study({"posterior", kExample + "out/table9_fit.json", "--data", kPaper + "table1_measured_aor.csv",
                          "--response", "aor_deg", "--where", "tilt_angle_deg=90", "--range", "A=0:0.6,B=0:0.6",
                          "--iterations", "40000", "--seed", "3", "--json", out, "--svg", (d / "post.svg").string(),
                          "--samples", (d / "s.csv").string(), "--thin", "10"}) == 0);
@@ -60,7 +60,7 @@ TEST_CASE("study joint: eight drums, shared A and B, per-material D and E", "[cl
   const std::string out = (d / "joint.json").string();
   // Reduced size (sanitizer pass): a short chain walks the same code; the Monte Carlo assertions need the full one.
   const bool reduced = granum::test::reduced_size();
-  REQUIRE(run_study_cli({"joint", kExample + "uncertainty/joint_drums.toml", "--iterations", reduced ? "4000" : "60000",
+  REQUIRE(cmd_study({"joint", kExample + "uncertainty/joint_drums.toml", "--iterations", reduced ? "4000" : "60000",
                          "--seed", "2", "--json", out}) == 0);
   const auto j = granum::io::read_json(out);
   REQUIRE(j["posterior"]["parameters"].size() == 10);
@@ -98,7 +98,7 @@ TEST_CASE("study joint: the file is validated by its schema, every error at its 
                               << "prior = \"normal\", mean = 0.3, sd = -1.0 }\n[surrogates]\naor90 = \"" << fit
                               << "\"\n[conditions]\nSteel_90 = { surogate = \"aor90\", where = { material = "
                               << "\"Steel\", tilt_angle_deg = 90 } }\n";
-  CHECK(run_study_cli({"joint", (d / "j.toml").string()}) == 2);
+  CHECK(cmd_study({"joint", (d / "j.toml").string()}) == 2);
   const std::string err = cap.err.str();
   INFO(err);
   CHECK(err.find("j.toml:4:") != std::string::npos);
@@ -108,26 +108,26 @@ TEST_CASE("study joint: the file is validated by its schema, every error at its 
   std::ofstream(d / "k.toml") << "data = \"" << data << "\"\nresponse = \"aor_deg\"\n[parameters]\n"
                               << "A = { range = [0.0, 0.6] }\nB = { range = [0.0, 0.6] }\n[surrogates]\naor90 = \""
                               << fit << "\"\n[conditions]\nSteel_90 = { surogate = \"aor90\" }\n";
-  CHECK(run_study_cli({"joint", (d / "k.toml").string()}) == 2);
+  CHECK(cmd_study({"joint", (d / "k.toml").string()}) == 2);
   const std::string err2 = cap.err.str();
   CHECK(err2.find("k.toml:9:") != std::string::npos);
   CHECK(err2.find("conditions.Steel_90.surogate: unknown key") != std::string::npos);
   CHECK(err2.find("did you mean 'surrogate'") != std::string::npos);
-  CHECK(run_study_cli({"joint", d.string()}) == 2);  // a folder
+  CHECK(cmd_study({"joint", d.string()}) == 2);  // a folder
   fs::remove_all(d);
 }
 
 TEST_CASE("study posterior / joint: bad input returns 2", "[cli][posterior]") {
   Capture cap;
   const std::string fit = kExample + "out/table9_fit.json", data = kPaper + "table1_measured_aor.csv";
-  CHECK(run_study_cli({"posterior", fit, "--data", data}) == 2);                                    // no --response
-  CHECK(run_study_cli({"posterior", fit, "--data", data, "--response", "nope"}) == 2);              // no such column
-  CHECK(run_study_cli({"posterior", fit, "--data", data, "--response", "aor_deg", "--where", "tilt_angle_deg=30"}) == 2);
-  CHECK(run_study_cli({"posterior", fit, "--data", data, "--response", "aor_deg", "--range", "Q=0:1"}) == 2);
-  CHECK(run_study_cli({"posterior", fit, "--data", data, "--response", "aor_deg", "--prior", "A=normal:0.3"}) == 2);
-  CHECK(run_study_cli({"posterior", fit, "--data", data, "--response", "aor_deg", "--candidate", "x"}) == 2);
-  CHECK(run_study_cli({"posterior", fit, "--data", data, "--response", "aor_deg", "--bogus", "1"}) == 2);
-  CHECK(run_study_cli({"posterior", "/nonexistent.json", "--data", data, "--response", "aor_deg"}) == 2);
-  CHECK(run_study_cli({"joint", "/nonexistent.toml"}) == 2);
+  CHECK(cmd_study({"posterior", fit, "--data", data}) == 2);                                    // no --response
+  CHECK(cmd_study({"posterior", fit, "--data", data, "--response", "nope"}) == 2);              // no such column
+  CHECK(cmd_study({"posterior", fit, "--data", data, "--response", "aor_deg", "--where", "tilt_angle_deg=30"}) == 2);
+  CHECK(cmd_study({"posterior", fit, "--data", data, "--response", "aor_deg", "--range", "Q=0:1"}) == 2);
+  CHECK(cmd_study({"posterior", fit, "--data", data, "--response", "aor_deg", "--prior", "A=normal:0.3"}) == 2);
+  CHECK(cmd_study({"posterior", fit, "--data", data, "--response", "aor_deg", "--candidate", "x"}) == 2);
+  CHECK(cmd_study({"posterior", fit, "--data", data, "--response", "aor_deg", "--bogus", "1"}) == 2);
+  CHECK(cmd_study({"posterior", "/nonexistent.json", "--data", data, "--response", "aor_deg"}) == 2);
+  CHECK(cmd_study({"joint", "/nonexistent.toml"}) == 2);
   CHECK(cap.err.str().find("at least 2 replicates") != std::string::npos);
 }

@@ -9,11 +9,11 @@
 #include "granum/io/json_file.hpp"
 #include <unistd.h>
 
-#include "granum/study/study_cli.hpp"
+#include "commands.hpp"
 #include "cli_test_helpers.hpp"
 #include "paper_data_dir.hpp"
 
-using granum::study::run_study_cli;
+using granum::cli::cmd_study;
 namespace fs = std::filesystem;
 
 namespace {
@@ -32,7 +32,7 @@ TEST_CASE("study fit: Table 9 through the CLI, JSON contract, plots", "[cli][pap
   Capture cap;
   const fs::path d = study_cli_temp_dir();
   const std::string out = (d / "t7.json").string();
-  REQUIRE(run_study_cli({"fit", kPaper + "table7_ccd_particle_particle.csv", "--factors", "A,B", "--response",
+  REQUIRE(cmd_study({"fit", kPaper + "table7_ccd_particle_particle.csv", "--factors", "A,B", "--response",
                          "rep1_deg,rep2_deg,rep3_deg,rep4_deg", "--model", "quadratic", "--coded-low", "A=0.15,B=0.15",
                          "--coded-high", "A=0.45,B=0.45", "--json", out, "--plot-dir", (d / "plots").string(),
                          "--csv", (d / "anova.csv").string()}) == 0);
@@ -52,7 +52,7 @@ TEST_CASE("study fit: Table 9 through the CLI, JSON contract, plots", "[cli][pap
   CHECK(fs::exists(d / "anova.csv"));
 
   // Auto-detected coding gives the same fit; --replicates all fits the 52 values.
-  REQUIRE(run_study_cli({"fit", kPaper + "table7_ccd_particle_particle.csv", "--factors", "A,B", "--response",
+  REQUIRE(cmd_study({"fit", kPaper + "table7_ccd_particle_particle.csv", "--factors", "A,B", "--response",
                          "rep1_deg,rep2_deg,rep3_deg,rep4_deg", "--replicates", "all", "--json", (d / "all.json").string()}) == 0);
   const auto ja = granum::io::read_json(d / "all.json");
   CHECK(ja["n"] == 52);
@@ -60,7 +60,7 @@ TEST_CASE("study fit: Table 9 through the CLI, JSON contract, plots", "[cli][pap
   CHECK(anova(ja, "Pure Error", "df") == 52 - 9);
 
   // Table 8 with factor names D, E: the terms carry those names.
-  REQUIRE(run_study_cli({"fit", kPaper + "table8_ccd_particle_material.csv", "--factors", "D,E", "--response",
+  REQUIRE(cmd_study({"fit", kPaper + "table8_ccd_particle_material.csv", "--factors", "D,E", "--response",
                          "average_deg", "--json", (d / "t8.json").string()}) == 0);
   const auto j8 = granum::io::read_json(d / "t8.json");
   CHECK(j8["coefficients_coded"].contains("DE"));
@@ -71,9 +71,9 @@ TEST_CASE("study fit: Table 9 through the CLI, JSON contract, plots", "[cli][pap
 TEST_CASE("study optimize: solution set and unreachable targets", "[cli][paper]") {
   Capture cap;
   const fs::path d = study_cli_temp_dir();
-  REQUIRE(run_study_cli({"fit", kPaper + "table7_ccd_particle_particle.csv", "--factors", "A,B", "--response",
+  REQUIRE(cmd_study({"fit", kPaper + "table7_ccd_particle_particle.csv", "--factors", "A,B", "--response",
                          "rep1_deg,rep2_deg,rep3_deg,rep4_deg", "--json", (d / "t7.json").string()}) == 0);
-  REQUIRE(run_study_cli({"optimize", (d / "t7.json").string(), "--target", "36.17", "--range", "A=0:0.6,B=0:0.6",
+  REQUIRE(cmd_study({"optimize", (d / "t7.json").string(), "--target", "36.17", "--range", "A=0:0.6,B=0:0.6",
                          "--point", "A=0.15,B=0.36", "--json", (d / "o7.json").string(), "--plot-dir", d.string()}) == 0);
   const auto o = granum::io::read_json(d / "o7.json");
   CHECK(o["best"]["desirability"].get<double>() == Approx(1.0).margin(1e-9));
@@ -90,9 +90,9 @@ TEST_CASE("study optimize: solution set and unreachable targets", "[cli][paper]"
   CHECK(o["solution_ranges"]["A"][1].get<double>() == Approx(0.332).margin(0.0015));
   CHECK(fs::exists(d / "optimize_contour.svg"));
 
-  REQUIRE(run_study_cli({"fit", kPaper + "table8_ccd_particle_material.csv", "--factors", "D,E", "--response",
+  REQUIRE(cmd_study({"fit", kPaper + "table8_ccd_particle_material.csv", "--factors", "D,E", "--response",
                          "average_deg", "--json", (d / "t8.json").string()}) == 0);
-  REQUIRE(run_study_cli({"optimize", (d / "t8.json").string(), "--target", "61.32", "--range", "D=0:0.6,E=0:0.6",
+  REQUIRE(cmd_study({"optimize", (d / "t8.json").string(), "--target", "61.32", "--range", "D=0:0.6,E=0:0.6",
                          "--json", (d / "soil.json").string()}) == 0);
   const auto s = granum::io::read_json(d / "soil.json");
   CHECK(s["reachable"] == false);
@@ -103,13 +103,13 @@ TEST_CASE("study optimize: solution set and unreachable targets", "[cli][paper]"
   CHECK(s["solutions"].size() == 1);  // the closest achievable point only, not an iso-line
 
   // Multi-response needs fits over the same factors: A,B and D,E are refused.
-  CHECK(run_study_cli({"optimize", (d / "t7.json").string() + "," + (d / "t8.json").string(), "--target",
+  CHECK(cmd_study({"optimize", (d / "t7.json").string() + "," + (d / "t8.json").string(), "--target",
                        "36.17,46.30"}) == 2);
   // Two responses over A, B (replicate 1 and replicate 4 columns as stand-ins for two measurements): the
   // geometric-mean desirability is maximised where both targets are met.
-  REQUIRE(run_study_cli({"fit", kPaper + "table7_ccd_particle_particle.csv", "--factors", "A,B", "--response",
+  REQUIRE(cmd_study({"fit", kPaper + "table7_ccd_particle_particle.csv", "--factors", "A,B", "--response",
                          "rep1_deg", "--json", (d / "r1.json").string()}) == 0);
-  REQUIRE(run_study_cli({"optimize", (d / "t7.json").string() + "," + (d / "r1.json").string(), "--target",
+  REQUIRE(cmd_study({"optimize", (d / "t7.json").string() + "," + (d / "r1.json").string(), "--target",
                          "36.17,37.0", "--range", "A=0:0.6,B=0:0.6", "--json", (d / "multi.json").string()}) == 0);
   const auto mj = granum::io::read_json(d / "multi.json");
   CHECK(mj["best"]["desirability"].get<double>() > 0.99);
@@ -119,7 +119,7 @@ TEST_CASE("study optimize: solution set and unreachable targets", "[cli][paper]"
 TEST_CASE("study anova: Table 2 by tilt angle", "[cli][paper]") {
   Capture cap;
   const fs::path d = study_cli_temp_dir();
-  REQUIRE(run_study_cli({"anova", kPaper + "table1_measured_aor.csv", "--group", "material", "--response", "aor_deg",
+  REQUIRE(cmd_study({"anova", kPaper + "table1_measured_aor.csv", "--group", "material", "--response", "aor_deg",
                          "--by", "tilt_angle_deg", "--json", (d / "t2.json").string()}) == 0);
   const auto j = granum::io::read_json(d / "t2.json");
   REQUIRE(j["analyses"].size() == 2);
@@ -135,22 +135,22 @@ TEST_CASE("study CLI: bad input returns 2", "[cli]") {
     std::ofstream f(d / "bad.csv");
     f << "A,B,y\n0.1,0.2,3\n0.2,x,4\n";
   }
-  CHECK(run_study_cli({}) == 2);
-  CHECK(run_study_cli({"frobnicate", "x.csv"}) == 2);
-  CHECK(run_study_cli({"fit", (d / "bad.csv").string(), "--factors", "A,B", "--response", "y"}) == 2);
+  CHECK(cmd_study({}) == 2);
+  CHECK(cmd_study({"frobnicate", "x.csv"}) == 2);
+  CHECK(cmd_study({"fit", (d / "bad.csv").string(), "--factors", "A,B", "--response", "y"}) == 2);
   CHECK_THAT(cap.err.str(), Catch::Contains("bad.csv:3:5: error: 'x' in column 'B' is not a number"));
-  CHECK(run_study_cli({"fit", kPaper + "table7_ccd_particle_particle.csv", "--factors", "A,Q", "--response", "average_deg"}) == 2);
+  CHECK(cmd_study({"fit", kPaper + "table7_ccd_particle_particle.csv", "--factors", "A,Q", "--response", "average_deg"}) == 2);
   CHECK_THAT(cap.err.str(), Catch::Contains("table7_ccd_particle_particle.csv:1:1: error: missing column 'Q'"));
-  CHECK(run_study_cli({"fit", kPaper + "table7_ccd_particle_particle.csv", "--factors", "A,B"}) == 2);
-  CHECK(run_study_cli({"fit", kPaper + "table7_ccd_particle_particle.csv", "--factors", "A,B", "--response",
+  CHECK(cmd_study({"fit", kPaper + "table7_ccd_particle_particle.csv", "--factors", "A,B"}) == 2);
+  CHECK(cmd_study({"fit", kPaper + "table7_ccd_particle_particle.csv", "--factors", "A,B", "--response",
                        "average_deg", "--model", "A Z"}) == 2);
-  CHECK(run_study_cli({"fit", kPaper + "table7_ccd_particle_particle.csv", "--factors", "A,B", "--response",
+  CHECK(cmd_study({"fit", kPaper + "table7_ccd_particle_particle.csv", "--factors", "A,B", "--response",
                        "average_deg", "--bogus", "1"}) == 2);
-  CHECK(run_study_cli({"optimize", (d / "missing.json").string(), "--target", "3"}) == 2);
-  CHECK(run_study_cli({"anova", kPaper + "table1_measured_aor.csv", "--group", "material"}) == 2);
+  CHECK(cmd_study({"optimize", (d / "missing.json").string(), "--target", "3"}) == 2);
+  CHECK(cmd_study({"anova", kPaper + "table1_measured_aor.csv", "--group", "material"}) == 2);
   CHECK_THAT(cap.err.str(), Catch::Contains("usage:"));
   // a factor named twice
-  CHECK(run_study_cli({"fit", kPaper + "table7_ccd_particle_particle.csv", "--factors", "A,A", "--response",
+  CHECK(cmd_study({"fit", kPaper + "table7_ccd_particle_particle.csv", "--factors", "A,A", "--response",
                        "average_deg"}) == 2);
   CHECK_THAT(cap.err.str(), Catch::Contains("'A' is given twice"));
   // a constant response: nothing to fit (its lack-of-fit test would read rounding noise)
@@ -158,10 +158,10 @@ TEST_CASE("study CLI: bad input returns 2", "[cli]") {
     std::ofstream f(d / "const.csv");
     f << "A,B,y\n0,0,5\n1,0,5\n0,1,5.000000000000001\n1,1,5\n0.5,0.5,5\n0.5,0.5,5\n";
   }
-  CHECK(run_study_cli({"fit", (d / "const.csv").string(), "--factors", "A,B", "--response", "y", "--model", "linear"}) == 2);
+  CHECK(cmd_study({"fit", (d / "const.csv").string(), "--factors", "A,B", "--response", "y", "--model", "linear"}) == 2);
   CHECK_THAT(cap.err.str(), Catch::Contains("the response is constant"));
   // a CSV given where a fit's JSON belongs
-  CHECK(run_study_cli({"optimize", (d / "const.csv").string(), "--target", "3"}) == 2);
+  CHECK(cmd_study({"optimize", (d / "const.csv").string(), "--target", "3"}) == 2);
   CHECK_THAT(cap.err.str(), Catch::Contains("const.csv:1:1: error: not valid JSON"));
 }
 
@@ -170,7 +170,7 @@ TEST_CASE("study fit --average: a long table with one row per replicate", "[cli]
   const fs::path d = study_cli_temp_dir();
   // Rewrite Table 7 as 52 rows (A, B, aor); averaging the rows of each design point gives the Table 9 fit.
   const std::string src = kPaper + "table7_ccd_particle_particle.csv";
-  REQUIRE(run_study_cli({"fit", src, "--factors", "A,B", "--response", "rep1_deg,rep2_deg,rep3_deg,rep4_deg",
+  REQUIRE(cmd_study({"fit", src, "--factors", "A,B", "--response", "rep1_deg,rep2_deg,rep3_deg,rep4_deg",
                          "--replicates", "all", "--json", (d / "all.json").string()}) == 0);
   const auto all = granum::io::read_json(d / "all.json");
   {
@@ -180,14 +180,14 @@ TEST_CASE("study fit --average: a long table with one row per replicate", "[cli]
     for (const auto& r : all["diagnostics"])
       f << (i++ / 4 + 1) << "," << r["A"].get<double>() << "," << r["B"].get<double>() << "," << r["actual"].get<double>() << "\n";
   }
-  REQUIRE(run_study_cli({"fit", (d / "long.csv").string(), "--factors", "A,B", "--response", "aor", "--average-by",
+  REQUIRE(cmd_study({"fit", (d / "long.csv").string(), "--factors", "A,B", "--response", "aor", "--average-by",
                          "run", "--json", (d / "avg.json").string()}) == 0);
   const auto j = granum::io::read_json(d / "avg.json");
   CHECK(j["n"] == 13);
   CHECK(anova(j, "Lack of Fit", "f") == Approx(63.25).margin(0.005));
   CHECK(j["coefficients_coded"]["AB"].get<double>() == Approx(1.3781).margin(5e-5));
   // --average collapses the 5 centre runs into one point: 9 points, no pure error, no lack-of-fit test.
-  REQUIRE(run_study_cli({"fit", (d / "long.csv").string(), "--factors", "A,B", "--response", "aor", "--average",
+  REQUIRE(cmd_study({"fit", (d / "long.csv").string(), "--factors", "A,B", "--response", "aor", "--average",
                          "--json", (d / "pts.json").string()}) == 0);
   const auto k = granum::io::read_json(d / "pts.json");
   CHECK(k["n"] == 9);

@@ -12,12 +12,16 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "granum/trace/trace_cli.hpp"
+#include "commands.hpp"
+#include "granum/trace/dataset.hpp"
 #include "synthetic.hpp"
 
 namespace fs = std::filesystem;
-using granum::trace::run_trace_cli;
+using granum::cli::cmd_trace;
 
+// Everything of this file in its own namespace: the unity build merges the test files of a target, whose
+// helpers may share names.
+namespace test_trace_cli_cases {
 namespace {
 fs::path temp_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / fmt::format("granum_trace_test_{}_{}", name, ::getpid());
@@ -51,7 +55,7 @@ Captured run(const std::vector<std::string>& args) {
   auto* old = std::cerr.rdbuf(err.rdbuf());
   std::stringstream out;
   auto* old_out = std::cout.rdbuf(out.rdbuf());
-  const int rc = run_trace_cli(args);
+  const int rc = cmd_trace(args);
   std::cerr.rdbuf(old);
   std::cout.rdbuf(old_out);
   return {rc, err.str(), out.str()};
@@ -206,3 +210,5 @@ TEST_CASE("trace CLI: --run-id makes observations of one seed one run", "[trace]
   CHECK(j["n_observations"] == 13);
   fs::remove_all(d);
 }
+
+}  // namespace test_trace_cli_cases

@@ -16,6 +16,9 @@
 
 using namespace granum::trace;
 
+// Everything of this file in its own namespace: the unity build merges the test files of a target, whose
+// helpers may share names.
+namespace test_trace_confounded_covariate_cases {
 namespace {
 const std::vector<std::string> kTerms = {"A3", "B3", "A2B", "AB2", "A4", "B4", "A3B", "AB3", "A2B2",
                                          "tan_deg", "log", "sqrt", "boxcox"};
@@ -103,3 +106,5 @@ TEST_CASE("a covariate independent of the factors is not reported confounded", "
   RATE_CHECK(independent <= 10);
   RATE_CHECK(related <= 10);
 }
+
+}  // namespace test_trace_confounded_covariate_cases

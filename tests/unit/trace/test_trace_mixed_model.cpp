@@ -14,6 +14,9 @@
 
 using namespace granum::trace;
 
+// Everything of this file in its own namespace: the unity build merges the test files of a target, whose
+// helpers may share names.
+namespace test_trace_mixed_model_cases {
 namespace {
 TraceResult mm_trace(const TraceData& d) {
   return run_trace(d, make_surrogate(d, "quadratic"), parse_candidates({"A3", "B3"}, d.factors));
@@ -143,3 +146,5 @@ TEST_CASE("trace mixed model: unbalanced runs against a brute-force GLS, in trac
   CHECK(trace_to_json(plain)["pseudo_replication"]["mixed_model"].is_null());
   CHECK(trace_to_markdown(plain).find("Mixed model") == std::string::npos);
 }
+
+}  // namespace test_trace_mixed_model_cases

@@ -17,13 +17,18 @@
 #include <nlohmann/json.hpp>
 
 #include "granum/trace/trace.hpp"
-#include "granum/trace/trace_cli.hpp"
+#include "commands.hpp"
+#include "granum/trace/dataset.hpp"
 #include "granum/trace/trace_report.hpp"
 #include "replicate_synthetic.hpp"
 
 using namespace granum::trace;
+using granum::cli::cmd_trace;
 namespace fs = std::filesystem;
 
+// Everything of this file in its own namespace: the unity build merges the test files of a target, whose
+// helpers may share names.
+namespace test_trace_noise_level_cases {
 namespace {
 // No drift or covariate candidate: nothing offered can explain a run-to-run effect.
 const std::vector<std::string> kTerms = {"A3", "B3", "A2B", "AB2", "A4", "B4", "A2B2", "tan_deg", "log"};
@@ -103,7 +108,7 @@ TEST_CASE("trace CLI: --noise-sd is parsed, used and written to trace.json", "[t
     std::stringstream out, err;
     auto* old_out = std::cout.rdbuf(out.rdbuf());
     auto* old_err = std::cerr.rdbuf(err.rdbuf());
-    const int rc = run_trace_cli(a);
+    const int rc = cmd_trace(a);
     std::cout.rdbuf(old_out);
     std::cerr.rdbuf(old_err);
     return std::make_pair(rc, err.str());
@@ -125,8 +130,10 @@ TEST_CASE("trace CLI: --noise-sd is parsed, used and written to trace.json", "[t
   // The TOML trace file takes it as [model] noise_sd.
   std::ofstream(dir / "t.toml") << "[model]\ndata = \"d.csv\"\nfactors = [\"A\", \"B\"]\nresponse = \"y\"\n"
                                    "noise_sd = 0.5\n[output]\njson = \"t.json\"\n[[candidates]]\nname = \"A3\"\n";
-  REQUIRE(run_trace_cli({(dir / "t.toml").string()}) == 0);
+  REQUIRE(cmd_trace({(dir / "t.toml").string()}) == 0);
   std::ifstream(dir / "t.json") >> j;
   CHECK(j["noise"]["checked"] == true);
   fs::remove_all(dir);
 }
+
+}  // namespace test_trace_noise_level_cases

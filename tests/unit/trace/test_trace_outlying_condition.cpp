@@ -17,6 +17,9 @@
 
 using namespace granum::trace;
 
+// Everything of this file in its own namespace: the unity build merges the test files of a target, whose
+// helpers may share names.
+namespace test_trace_outlying_condition_cases {
 namespace {
 // Polynomial terms that can bend towards one corner, the named transforms and free Box-Cox.
 const std::vector<std::string> kFamily = {"A3", "B3", "A2B", "AB2", "A4", "B4", "A3B", "AB3", "A2B2",
@@ -156,3 +159,5 @@ TEST_CASE("outlying conditions: a real effect spread over many conditions is sti
   WARN("A3 0.6 with the condition test: added " << added << "/40");
   RATE_CHECK(added >= 38);
 }
+
+}  // namespace test_trace_outlying_condition_cases

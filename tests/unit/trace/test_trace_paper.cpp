@@ -16,12 +16,17 @@
 
 #include "granum/study/response_surface.hpp"
 #include "granum/trace/trace.hpp"
-#include "granum/trace/trace_cli.hpp"
+#include "commands.hpp"
+#include "granum/trace/dataset.hpp"
 #include "paper_data_dir.hpp"
 
 using namespace granum::trace;
+using granum::cli::cmd_trace;
 namespace fs = std::filesystem;
 
+// Everything of this file in its own namespace: the unity build merges the test files of a target, whose
+// helpers may share names.
+namespace test_trace_paper_cases {
 namespace {
 using granum::test::kPaper;
 
@@ -102,6 +107,8 @@ TEST_CASE("Table 7 long form (for comparison only)", "[trace][paper][.long]") {
 TEST_CASE("regenerate examples/paper/trace", "[.example]") {
   for (const char* t : {"table7", "table8", "table7_long", "table8_long"}) {
     const std::string toml = std::string(GRANUM_SOURCE_DIR) + "/examples/paper/trace/" + t + ".toml";
-    CHECK(run_trace_cli({toml}) == 0);
+    CHECK(cmd_trace({toml}) == 0);
   }
 }
+
+}  // namespace test_trace_paper_cases

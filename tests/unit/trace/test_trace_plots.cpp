@@ -16,12 +16,16 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "granum/trace/trace_cli.hpp"
+#include "commands.hpp"
+#include "granum/trace/dataset.hpp"
 #include "replicate_synthetic.hpp"
 #include "svg_parse.hpp"
 
 namespace fs = std::filesystem;
 
+// Everything of this file in its own namespace: the unity build merges the test files of a target, whose
+// helpers may share names.
+namespace test_trace_plots_cases {
 namespace {
 fs::path plot_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / fmt::format("granum_trace_plots_{}_{}", name, ::getpid());
@@ -39,7 +43,7 @@ int run_cli(const std::vector<std::string>& args) {
   std::stringstream out, err;
   auto* old_err = std::cerr.rdbuf(err.rdbuf());
   auto* old_out = std::cout.rdbuf(out.rdbuf());
-  const int rc = granum::trace::run_trace_cli(args);
+  const int rc = granum::cli::cmd_trace(args);
   std::cerr.rdbuf(old_err);
   std::cout.rdbuf(old_out);
   if (rc != 0) std::cerr << err.str();
@@ -201,3 +205,5 @@ TEST_CASE("trace plots: no pictures without --plot, and [output] plot writes the
   for (const char* f : {"pics/u.svg", "pics/u_boxcox.svg", "pics/u_run_order.svg"}) CHECK(fs::exists(dir / f));
   fs::remove_all(dir);
 }
+
+}  // namespace test_trace_plots_cases

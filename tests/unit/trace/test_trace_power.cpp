@@ -18,6 +18,9 @@
 
 using namespace granum::trace;
 
+// Everything of this file in its own namespace: the unity build merges the test files of a target, whose
+// helpers may share names.
+namespace test_trace_power_cases {
 namespace {
 const std::vector<std::string> kPaper = {"A3", "B3", "A2B", "AB2", "tan_deg", "log"};
 const std::vector<std::string> kLarge = {"A3", "B3", "A2B", "AB2", "A4", "B4", "A3B", "AB3", "A2B2",
@@ -87,3 +90,5 @@ TEST_CASE("rates: false positives on null data, full size", "[.rates]") {
   const Rates l = rates(50000, sets, 0.0, kLarge);
   WARN("RATE null, 14 candidates, seeds 50000+: added " << l.cubic + l.other << "/" << l.sets);
 }
+
+}  // namespace test_trace_power_cases

@@ -15,6 +15,9 @@
 
 using namespace granum::trace;
 
+// Everything of this file in its own namespace: the unity build merges the test files of a target, whose
+// helpers may share names.
+namespace test_trace_replicate_effects_cases {
 namespace {
 const std::vector<std::string> kFamily = {"A3",      "B3",  "A2B",  "AB2",    "A4",    "B4",         "A3B", "AB3",
                                           "A2B2",    "tan_deg", "log", "sqrt", "boxcox", "drift", "covariate:W"};
@@ -65,3 +68,5 @@ TEST_CASE("a covariate measured per run is found although the lack of fit is wit
   if (reduced()) CHECK(c.added >= 10);
   else CHECK(c.added >= 54);
 }
+
+}  // namespace test_trace_replicate_effects_cases

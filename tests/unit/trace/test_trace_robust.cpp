@@ -16,6 +16,9 @@
 
 using namespace granum::trace;
 
+// Everything of this file in its own namespace: the unity build merges the test files of a target, whose
+// helpers may share names.
+namespace test_trace_robust_cases {
 namespace {
 // The family used by most tests: 9 polynomial terms, the named transforms and free Box-Cox.
 const std::vector<std::string> kMany = {"A3", "B3", "A2B", "AB2", "A4", "B4", "A3B", "AB3", "A2B2",
@@ -304,3 +307,5 @@ TEST_CASE("every robustness result is in trace.json and the Markdown report", "[
     CHECK(md.find(k) != std::string::npos);
   if (r.unexplained.present) CHECK(md.find("Unexplained discrepancy") != std::string::npos);
 }
+
+}  // namespace test_trace_robust_cases

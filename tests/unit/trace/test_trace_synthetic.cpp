@@ -12,6 +12,9 @@
 
 using namespace granum::trace;
 
+// Everything of this file in its own namespace: the unity build merges the test files of a target, whose
+// helpers may share names.
+namespace test_trace_synthetic_cases {
 namespace {
 TraceResult trace(const TraceData& d, const std::vector<std::string>& cands) {
   return run_trace(d, make_surrogate(d, "quadratic"), parse_candidates(cands, d.factors));
@@ -192,3 +195,5 @@ TEST_CASE("the declared fit agrees with the study module (lack of fit, PRESS)", 
   CHECK(r.error_before.pred_r2 == Approx(fit.pred_r2).epsilon(1e-9));
   CHECK(r.error_before.r2 == Approx(fit.r2).epsilon(1e-9));
 }
+
+}  // namespace test_trace_synthetic_cases

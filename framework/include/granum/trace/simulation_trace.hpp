@@ -28,6 +28,7 @@
 //   json = "trace.json"  report = "trace.md"  plot = "trace.svg"  runs = "runs"
 #include <filesystem>
 #include <functional>
+#include <iosfwd>
 #include <map>
 #include <optional>
 #include <string>
@@ -173,6 +174,11 @@ struct SimTraceOptions {
 
 // Runs the whole loop (throws ConfigError on bad data, SimulationError when runs fail).
 GRANUM_API SimTraceResult run_simulation_trace(const SimTraceSpec& spec, const SimTraceOptions& options);
+
+// run_simulation_trace, then (on the primary MPI rank only: every rank computed the same result) its trace.json,
+// Markdown report and plot written and the decision printed on `out`.
+GRANUM_API void run_and_write_simulation_trace(const SimTraceSpec& spec, const SimTraceOptions& options,
+                                               std::ostream& out);
 
 GRANUM_API nlohmann::json sim_trace_to_json(const SimTraceResult& r);
 GRANUM_API std::string sim_trace_to_markdown(const SimTraceResult& r, const std::string& title);

@@ -1,9 +1,7 @@
 #pragma once
-// `granum trace ...`: the command-line front end of the surrogate-level trace.
-//   granum trace --data DATA.csv --factors A,B --response COL[,COL2,...] [--model quadratic] --candidates LIST
-//                [--replicates all|mean] [--run-order COL] [--covariates COL,...] [--json OUT.json]
-//                [--report OUT.md] [--plot OUT.svg] [--alpha 0.05] [--noise-sd SD]
-//   granum trace TRACE.toml
+// One surrogate-level trace as a typed request: from a TOML trace file (read_trace_file) or filled in by a front
+// end, then run and written by run_trace_spec.
+#include <iosfwd>
 #include <limits>
 #include <string>
 #include <vector>
@@ -13,14 +11,14 @@
 
 namespace granum::trace {
 
-// Everything one trace run needs, from the command line or a TOML trace file.
+// Everything one trace run needs.
 struct TraceSpec {
   DataSpec data;
   std::string model = "quadratic";
   std::vector<std::string> candidates;
   double alpha = 0.05;
   double noise_sd = std::numeric_limits<double>::quiet_NaN();  // declared sd of one observation's noise, or NaN
-  std::string json, report, plot;  // output paths; none given: the Markdown report goes to standard output
+  std::string json, report, plot;  // output paths; none given: the Markdown report goes to the report stream
   std::string title = "Trace";
   std::string data_as_written;  // the data path as the user wrote it (reported instead of the resolved path)
 };
@@ -31,12 +29,9 @@ TraceSpec read_trace_file(const std::string& path);
 // The schema of a trace file: validation, `granum plugins show trace-file` and the reference manual.
 const ParamSchema& trace_file_schema();
 
-// Runs a spec: reads the data, traces, writes the outputs (atomically). Throws on bad input.
-void run_trace_spec(const TraceSpec& spec);
-
-const char* trace_usage();
-
-// args exclude the program name and the word "trace". Returns 0 on success, 2 on bad input (message on stderr).
-int run_trace_cli(const std::vector<std::string>& args);
+// Runs a spec: reads the data, traces, writes the outputs (atomically) and prints the decision on `out` (and the
+// Markdown report there when no output file is named). Throws std::invalid_argument / io::CsvError on bad input;
+// notes go to `notes`.
+void run_trace_spec(const TraceSpec& spec, std::ostream& out, std::ostream& notes);
 
 }  // namespace granum::trace

@@ -1,0 +1,27 @@
+#pragma once
+// The `granum study` subcommands behind cmd_study (cmd_study.cpp): each reads its arguments (after the
+// subcommand word) into the library's request and runs it, throwing ArgumentError for bad arguments.
+#include <string>
+#include <vector>
+
+#include "arguments.hpp"
+#include "commands.hpp"
+#include "granum/study/posterior_workflow.hpp"
+
+namespace granum::cli {
+
+int study_fit(const std::vector<std::string>& args);
+int study_anova(const std::vector<std::string>& args);
+int study_optimize(const std::vector<std::string>& args);
+int study_posterior(const std::vector<std::string>& args);
+int study_joint(const std::vector<std::string>& args);
+
+// Usage text of every study subcommand.
+const char* study_usage();
+
+// The input file, the one positional every study subcommand takes.
+std::string study_input(const Arguments& a);
+// --chains, --iterations, --thin, --seed of `posterior` and `joint`.
+study::ChainRequest chain_request(const Arguments& a);
+
+}  // namespace granum::cli
