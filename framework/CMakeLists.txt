@@ -161,17 +161,33 @@ target_link_libraries(granum_sdk_closed PRIVATE granum_sdk_headers granum_warnin
 set_target_properties(granum_sdk_closed PROPERTIES UNITY_BUILD OFF)
 
 # The executable's commands (framework/app/: one argv parser, each command turning its arguments into a library
-# request) are a static library, so that the statistics commands' unit tests link them against the static modules
-# (tests/CMakeLists.txt); granum_main.cpp alone makes the executable. The library links no granum library itself:
-# the executable adds libgranum, a test the modules.
+# request) are static libraries, so that the statistics commands' unit tests link them against the static modules
+# (tests/CMakeLists.txt); granum_main.cpp alone makes the executable. They link no granum library themselves: the
+# executable adds libgranum, a test the modules. Several libraries, because a unity build merges a target's files
+# into shared objects, and a test that links one of them then needs what all of its files need:
+#   granum_app_arguments  the argv parser (tests/unit/app);
+#   granum_app_study      study fit/anova/optimize/posterior/joint: the study module alone (test_study);
+#   granum_app_trace      trace: the trace module and what it depends on (test_trace);
+#   granum_app            run, check, plugins, study run: every module.
 file(GLOB app_sources CONFIGURE_DEPENDS app/*.cpp)
-list(FILTER app_sources EXCLUDE REGEX "/granum_main\\.cpp$")
+file(GLOB app_study_sources CONFIGURE_DEPENDS app/cmd_study.cpp app/cmd_study_*.cpp)
+list(REMOVE_ITEM app_study_sources "${CMAKE_CURRENT_SOURCE_DIR}/app/cmd_study_run.cpp")
+list(FILTER app_sources EXCLUDE REGEX "/(granum_main|arguments|cmd_trace)\\.cpp$")
+list(REMOVE_ITEM app_sources ${app_study_sources})
+add_library(granum_app_arguments STATIC app/arguments.cpp)
+add_library(granum_app_study STATIC ${app_study_sources})
+add_library(granum_app_trace STATIC app/cmd_trace.cpp)
 add_library(granum_app STATIC ${app_sources})
-target_include_directories(granum_app PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/app"
-                           PRIVATE "${GRANUM_INCLUDE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/include")
-target_link_libraries(granum_app PUBLIC Eigen3::Eigen fmt::fmt spdlog::spdlog tomlplusplus::tomlplusplus Boost::boost
-                                        nlohmann_json::nlohmann_json
-                      PRIVATE granum_warnings)
+target_link_libraries(granum_app_study PUBLIC granum_app_arguments)
+target_link_libraries(granum_app_trace PUBLIC granum_app_arguments)
+target_link_libraries(granum_app PUBLIC granum_app_study granum_app_trace)
+foreach(t granum_app_arguments granum_app_study granum_app_trace granum_app)
+  target_include_directories(${t} PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/app"
+                             PRIVATE "${GRANUM_INCLUDE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/include")
+  target_link_libraries(${t} PUBLIC Eigen3::Eigen fmt::fmt spdlog::spdlog tomlplusplus::tomlplusplus Boost::boost
+                                    nlohmann_json::nlohmann_json
+                        PRIVATE granum_warnings)
+endforeach()
 target_compile_definitions(granum_app PRIVATE
   GRANUM_BUILD_PLUGIN_DIR="${GRANUM_BUILD_PLUGIN_DIR}"
   GRANUM_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${GRANUM_PLUGIN_INSTALL_DIR}"

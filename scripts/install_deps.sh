@@ -2,7 +2,7 @@
 # Installs Granum's build and test dependencies from Debian 12 packages (nothing is downloaded at configure time).
 set -euo pipefail
 packages=(
-  build-essential cmake
+  build-essential cmake ninja-build   # ninja: the CI scripts' generator (scripts/test.sh)
   libeigen3-dev libboost-dev libboost-filesystem-dev libboost-math-dev
   libspdlog-dev libfmt-dev catch2 libtomlplusplus-dev nlohmann-json3-dev
   python3

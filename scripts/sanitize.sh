@@ -34,12 +34,12 @@ wanted=${GRANUM_ASAN_TARGETS:-}
 cxx=${GRANUM_ASAN_CXX:-clang++-14}
 unity=${GRANUM_ASAN_UNITY:-ON}
 if command -v "$cxx" > /dev/null; then
-  cmake -S . -B "$build" -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -gline-tables-only" \
+  cmake -S . -B "$build" $(scripts/generator.sh "$build") -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -gline-tables-only" \
         -DGRANUM_BUILD_BENCHMARKS=OFF -DGRANUM_BUILD_TESTS=ON -DCMAKE_UNITY_BUILD="$unity" \
         -DGRANUM_ISA_VARIANTS=OFF -DCMAKE_PROJECT_Granum_INCLUDE="$(pwd)/tests/fuzz/fuzz_hook.cmake" >/dev/null
 else
   echo "sanitize.sh: $cxx not found: g++ -fsanitize=address,undefined, no fuzz targets"
-  cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
+  cmake -S . -B "$build" $(scripts/generator.sh "$build") -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
         -DGRANUM_SANITIZE=ON -DGRANUM_BUILD_BENCHMARKS=OFF -DGRANUM_BUILD_TESTS=ON -DCMAKE_UNITY_BUILD="$unity" \
         -DGRANUM_ISA_VARIANTS=OFF >/dev/null
 fi
@@ -47,7 +47,9 @@ fi
 filter=""
 if [ -n "$wanted" ]; then
   # Only the targets that exist in this tree (a module without unit tests has no test_<module>).
-  available=$(cmake --build "$build" --target help | sed -n 's/^\.\.\. \([A-Za-z0-9_]*\).*/\1/p')
+  # the targets of the build, from Make's `help` ("... name") or Ninja's list ("name: phony")
+  available=$(cmake --build "$build" --target help | sed -n -e 's/^\.\.\. \([A-Za-z0-9_]*\).*/\1/p' \
+                                                        -e 's/^\([A-Za-z0-9_]*\): .*/\1/p')
   targets=()
   regex=()
   for t in $wanted; do

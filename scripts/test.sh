@@ -14,7 +14,11 @@ start=$(date +%s)
 # Unity build (each target's files merged into a few, so the heavy headers are parsed a few times per target): CI's
 # time limit is 20 minutes on 2 cores. It also catches two files of one target that define the same internal name.
 # A file missing an #include that a merged neighbour provides is caught by the file-by-file build of the README.
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DGRANUM_WERROR=ON -DCMAKE_UNITY_BUILD="${GRANUM_TEST_UNITY:-ON}"
+# Ninja schedules every compile as soon as its own inputs exist (Make waits for each library target a target links
+# before compiling that target's files), which keeps both cores busy; a build folder made with another generator
+# keeps it.
+cmake -S . -B build $(scripts/generator.sh build) -DCMAKE_BUILD_TYPE=Release -DGRANUM_WERROR=ON \
+      -DCMAKE_UNITY_BUILD="${GRANUM_TEST_UNITY:-ON}"
 cmake --build build -j"$jobs"
 # Two tests at a time, some with two OpenMP threads: waiting threads sleep rather than spin (the results do not
 # depend on it; the benchmarks leave the policy at its default).

@@ -51,11 +51,11 @@ foreach(m core io geometry analysis output scenario campaign)
 endforeach()
 # The study and trace tests also drive `granum study ...` and `granum trace ...` in-process, through the
 # executable's command library (framework/app/), to check its option handling, messages and exit codes.
-granum_unit_test(study granum_app)
-granum_unit_test(trace granum_app)
+granum_unit_test(study granum_app_study)
+granum_unit_test(trace granum_app_trace)
 # The executable's argv parser, alone (the app library before the io module it reads numbers with).
 add_executable(test_app unit/app/test_arguments.cpp $<TARGET_OBJECTS:granum_catch_main>)
-target_link_libraries(test_app PRIVATE granum_app granum_io Catch2::Catch2 granum_warnings)
+target_link_libraries(test_app PRIVATE granum_app_arguments granum_io Catch2::Catch2 granum_warnings)
 catch_discover_tests(test_app TEST_PREFIX "app: " EXTRA_ARGS --warn NoTests PROPERTIES LABELS "unit;app")
 # The engine's verification tests drive the shipped contact laws, walls and integrators in-process (published by
 # their plugins: granum_plugin_library()).

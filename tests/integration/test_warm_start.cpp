@@ -36,8 +36,8 @@ struct DrumSize {
 };
 DrumSize drum_size() { return granum::test::reduced_size() ? DrumSize{60, 0.4, 0.35} : DrumSize{150, 1.2, 1.2}; }
 
-// The bed once for all test cases: the seeds poured and turned with wheat-wheat friction 0.15.
-const fs::path& bed_run() {
+// The test drum's scenario (drum.toml), in a folder of its own for this test process.
+const fs::path& drum_dir() {
   static const fs::path dir = [] {
     const fs::path d = temp_dir("bed");
     const fs::path drum = fs::path(GRANUM_TEST_DATA_DIR) / "scenarios" / "warm_drum.toml";
@@ -47,6 +47,16 @@ const fs::path& bed_run() {
                                      << drum_size().bodies << "\n[observers.aor]\nstart = 0.1\ninterval = 0.1\n";
     else
       fs::copy_file(drum, d / "drum.toml");
+    return d;
+  }();
+  return dir;
+}
+
+// The bed, poured once per test process in drum_dir()/run: the seeds poured and turned with wheat-wheat friction
+// 0.15.
+const fs::path& bed_run() {
+  static const fs::path dir = [] {
+    const fs::path& d = drum_dir();
     const int rc = run_cli("run \"" + (d / "drum.toml").string() + "\" --output \"" + (d / "run").string() +
                               "\" --set start.save_bed=true --set simulation.duration=" + std::to_string(drum_size().bed_s),
                           d / "log.txt");
@@ -194,7 +204,7 @@ TEST_CASE("duration = auto ends the run after the last AOR sample of a steady se
 }
 
 TEST_CASE("a campaign with [bed] warm_start pours one bed and starts every point from it", "[warm][campaign]") {
-  const fs::path& b = bed_run();
+  const fs::path& b = drum_dir();  // the campaign pours its own bed
   const fs::path d = temp_dir("campaign");
   std::ofstream(d / "study.toml") << "scenario = \"" << (b / "drum.toml").string() << R"("
 replicates = 2
