@@ -48,9 +48,9 @@ TEST_CASE("tilted demo drum: the AOR next to the base rises with the wall fricti
       const fs::path out = d / ("run_" + std::to_string(s) + "_" + std::to_string(k));
       const std::string cmd =
           std::string("\"") + GRANUM_EXE + "\" run \"" + GRANUM_SOURCE_DIR + "/examples/wheat_drum/demo.toml\" --output \"" +
-          out.string() + "\" --threads 2 --set walls.drum.plate_angle_deg=45.0 --set simulation.seed=" +
+          out.string() + "\" --threads " + (reduced ? "1" : "2") + " --set walls.drum.plate_angle_deg=45.0 --set simulation.seed=" +
           std::to_string(seeds[s]) + " --set 'interactions.\"wheat-steel\".static_friction=" + std::to_string(mu[k]) + "'" +
-          (reduced ? " --set simulation.duration=0.5 --set observers.aor.start=0.2 --set inserters.fill.count=60 --threads 1" : "") +
+          (reduced ? " --set simulation.duration=0.5 --set observers.aor.start=0.2 --set inserters.fill.count=60" : "") +
           " > \"" + (d / "log.txt").string() + "\" 2>&1";
       const int rc = std::system(cmd.c_str());
       INFO(slurp(d / "log.txt"));
