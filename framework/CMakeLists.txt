@@ -77,8 +77,17 @@ if(GRANUM_MPI_FOUND)
 endif()
 
 get_property(modules GLOBAL PROPERTY GRANUM_MODULES)
+# Where an inline function (Eigen's small-vector expressions, ...) is compiled in several modules, the linker keeps
+# the first copy, and every call that was not inlined goes to it. In the instrumented CI build the modules with the
+# fuzzers' coverage hooks go last, so that the simulations do not call their instrumented copies (which put a
+# callback on every comparison inside Eigen's loops; measured in perf on a sanitized drum run).
+set(object_order ${modules})
+if(GRANUM_FUZZ)
+  list(REMOVE_ITEM object_order ${GRANUM_FUZZED_MODULES})
+  list(APPEND object_order ${GRANUM_FUZZED_MODULES})
+endif()
 set(module_objects "")
-foreach(m ${modules})
+foreach(m ${object_order})
   list(APPEND module_objects $<TARGET_OBJECTS:${m}>)
 endforeach()
 add_library(granum SHARED ${module_objects})

@@ -14,7 +14,7 @@ set(fuzz_link -fsanitize=fuzzer,address,undefined)
 # modules whose input the fuzzers write: the TOML scenario loader, the CSV and STL readers, the schemas and the
 # parameter tables. Not in the engine, the plugins, the statistics or the tests: the test suite runs in this same
 # build (scripts/sanitize.sh), and the hooks would put a call on every comparison of its simulations.
-foreach(m granum_core granum_io granum_geometry granum_scenario)
+foreach(m ${GRANUM_FUZZED_MODULES})
   target_compile_options(${m} PRIVATE -fsanitize=fuzzer-no-link)
 endforeach()
 set(fuzz_dir "${CMAKE_CURRENT_LIST_DIR}")

@@ -6,6 +6,9 @@ if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "tests/fuzz needs clang (scripts/fuzz.sh uses clang++-14); got ${CMAKE_CXX_COMPILER_ID}")
 endif()
 set(GRANUM_FUZZ ON)
+# The modules that get the fuzzers' coverage hooks (tests/fuzz/CMakeLists.txt): their objects go last into
+# libgranum in this build (framework/CMakeLists.txt).
+set(GRANUM_FUZZED_MODULES granum_core granum_io granum_geometry granum_scenario)
 add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
                     -fno-omit-frame-pointer -gline-tables-only)  # file:line in reports; faster than -g
 add_link_options(-fsanitize=address,undefined)
