@@ -1,5 +1,7 @@
 // `granum study fit|anova|optimize|posterior|joint`: dispatch, usage and the error contract (exit 2 for bad
 // arguments and bad input files, with the message on stderr).
+#include <algorithm>
+
 #include <fmt/format.h>
 
 #include <iostream>
@@ -38,6 +40,13 @@ const char* study_usage() {
   granum study joint SPEC.toml [--json OUT.json] [--svg OUT.svg] [--samples OUT.csv] [--seed N] [--iterations N] [--thin N]
       one likelihood over several measured conditions (see docs/uncertainty.md for the file format).
 )";
+}
+
+void check_factor_keys(const std::map<std::string, std::string>& m, const std::vector<std::string>& factors,
+                       const std::string& option) {
+  for (const auto& [k, v] : m)
+    if (std::find(factors.begin(), factors.end(), k) == factors.end())
+      throw ArgumentError(fmt::format("--{}: '{}' is not one of the factors", option, k));
 }
 
 std::string study_input(const Arguments& a) {

@@ -21,13 +21,6 @@ OptionSpec fit_options() {
   return spec;
 }
 
-void check_factor_names(const std::map<std::string, std::string>& m, const std::vector<std::string>& factors,
-                        const std::string& option) {
-  for (const auto& [k, v] : m)
-    if (std::find(factors.begin(), factors.end(), k) == factors.end())
-      throw ArgumentError(fmt::format("--{}: '{}' is not one of the factors", option, k));
-}
-
 std::vector<std::string> factor_names(const Arguments& a) {
   const auto factors = split_list(a.need("factors"));
   for (std::size_t i = 0; i < factors.size(); ++i) {
@@ -41,7 +34,7 @@ std::vector<std::string> factor_names(const Arguments& a) {
 // --predict A=0.3,B=0.2: every factor once, numbers only (actual units).
 Eigen::VectorXd prediction_point(const std::string& s, const std::vector<std::string>& factors) {
   const auto m = key_values(s, "predict");
-  check_factor_names(m, factors, "predict");
+  check_factor_keys(m, factors, "predict");
   Eigen::VectorXd x(static_cast<long>(factors.size()));
   for (std::size_t f = 0; f < factors.size(); ++f) {
     if (!m.count(factors[f])) throw ArgumentError(fmt::format("--predict '{}' needs a value for factor {}", s, factors[f]));
@@ -62,8 +55,8 @@ std::map<std::string, std::pair<double, double>> explicit_coding(const Arguments
   std::map<std::string, std::string> lo, hi;
   if (a.has("coded-low")) lo = key_values(a.value("coded-low"), "coded-low");
   if (a.has("coded-high")) hi = key_values(a.value("coded-high"), "coded-high");
-  check_factor_names(lo, factors, "coded-low");
-  check_factor_names(hi, factors, "coded-high");
+  check_factor_keys(lo, factors, "coded-low");
+  check_factor_keys(hi, factors, "coded-high");
   std::map<std::string, std::pair<double, double>> coded;
   for (const auto& f : factors) {
     if (lo.count(f) != hi.count(f)) throw ArgumentError(fmt::format("factor '{}' needs both --coded-low and --coded-high", f));

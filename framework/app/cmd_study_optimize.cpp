@@ -54,13 +54,6 @@ std::vector<study::OptimizeGoal> goals_of(const Arguments& a, std::size_t fits) 
   return out;
 }
 
-void check_factor_keys(const std::map<std::string, std::string>& m, const std::vector<std::string>& factors,
-                       const std::string& option) {
-  for (const auto& [k, v] : m)
-    if (std::find(factors.begin(), factors.end(), k) == factors.end())
-      throw ArgumentError(fmt::format("--{}: '{}' is not one of the factors", option, k));
-}
-
 // --range A=0:0.6,B=0:0.6 over the design's box: the factors named get that range.
 study::Box factor_box(const Arguments& a, const study::FitFile& fit) {
   study::Box box = fit.design_box;
