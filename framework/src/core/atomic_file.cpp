@@ -57,4 +57,9 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
   }
 }
 
+void write_output_file(const std::filesystem::path& path, std::string_view content) {
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+  write_file_atomically(path, content);
+}
+
 }  // namespace granum

@@ -66,7 +66,7 @@ json run_anova(const AnovaRequest& rq, std::ostream& out) {
     result["analyses"].push_back(j);
   }
   if (!rq.json.empty()) {
-    detail::write_output_file(rq.json, result.dump(2) + "\n");
+    granum::write_output_file(rq.json, result.dump(2) + "\n");
     out << "wrote " << rq.json << "\n";
   }
   return result;

@@ -30,11 +30,11 @@ void write_fit_plots(const fs::path& dir, const FitRequest& rq, const FitOutcome
     ContourOptions co;
     co.points = o.x;
     Box box{o.x.colwise().minCoeff().transpose(), o.x.colwise().maxCoeff().transpose()};
-    detail::write_output_file(dir / "contour.svg", contour_svg(o.fit.model, box, co));
+    granum::write_output_file(dir / "contour.svg", contour_svg(o.fit.model, box, co));
   }
-  detail::write_output_file(dir / "predicted_vs_actual.svg", predicted_vs_actual_svg(o.fit));
-  detail::write_output_file(dir / "effects.svg", effects_bar_svg(o.fit));
-  detail::write_output_file(dir / "residuals_vs_run.svg", residuals_vs_run_svg(o.fit));
+  granum::write_output_file(dir / "predicted_vs_actual.svg", predicted_vs_actual_svg(o.fit));
+  granum::write_output_file(dir / "effects.svg", effects_bar_svg(o.fit));
+  granum::write_output_file(dir / "residuals_vs_run.svg", residuals_vs_run_svg(o.fit));
 }
 
 }  // namespace
@@ -64,11 +64,11 @@ json fit_outcome_to_json(const FitRequest& rq, const FitOutcome& o) {
 
 void write_fit_files(const FitRequest& rq, const FitOutcome& o, std::ostream& out) {
   if (!rq.json.empty()) {
-    detail::write_output_file(rq.json, fit_outcome_to_json(rq, o).dump(2) + "\n");
+    granum::write_output_file(rq.json, fit_outcome_to_json(rq, o).dump(2) + "\n");
     out << "\nwrote " << rq.json << "\n";
   }
   if (!rq.csv.empty()) {
-    detail::write_output_file(rq.csv, anova_csv(o.fit));
+    granum::write_output_file(rq.csv, anova_csv(o.fit));
     out << "wrote " << rq.csv << "\n";
   }
   if (!rq.plot_dir.empty()) {

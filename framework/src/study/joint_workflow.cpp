@@ -51,7 +51,7 @@ void write_joint_svg(const JointRequest& rq, const CalibrationProblem& pb, const
     int hits = 0;
     for (int p : term.parameter) hits += p == post.hdr->fx || p == post.hdr->fy;
     if (hits < 2) continue;
-    detail::write_output_file(rq.svg, posterior_svg(pb, post, term, nullptr));
+    granum::write_output_file(rq.svg, posterior_svg(pb, post, term, nullptr));
     out << "wrote " << rq.svg << "\n";
     break;
   }
@@ -86,11 +86,11 @@ void run_joint(const JointRequest& rq, std::ostream& out) {
   j["predictions"] = predictions_to_json(preds);
   if (!spec.sequential.empty()) j["sequential"] = compare_with_sequential(spec, post, out);
   if (!rq.json.empty()) {
-    detail::write_output_file(rq.json, j.dump(2) + "\n");
+    granum::write_output_file(rq.json, j.dump(2) + "\n");
     out << "\nwrote " << rq.json << "\n";
   }
   if (!rq.samples.empty()) {
-    detail::write_output_file(rq.samples, samples_csv(pb, post));
+    granum::write_output_file(rq.samples, samples_csv(pb, post));
     out << "wrote " << rq.samples << "\n";
   }
   if (!rq.svg.empty() && post.hdr) write_joint_svg(rq, pb, post, out);

@@ -153,7 +153,7 @@ void write_optimum_plots(const OptimizeRequest& rq, const Optimum& o) {
     co.reference = reference;
     co.fixed = best;
     const fs::path p = fs::path(rq.plot_dir) / (nr == 1 ? "optimize_contour.svg" : fmt::format("optimize_contour_{}.svg", r + 1));
-    detail::write_output_file(p, contour_svg(rq.fits[r].model, o.box, co));
+    granum::write_output_file(p, contour_svg(rq.fits[r].model, o.box, co));
   }
 }
 
@@ -196,7 +196,7 @@ void write_optimum_report(const OptimizeRequest& rq, const Optimum& o, std::ostr
 
 void write_optimum_files(const OptimizeRequest& rq, const Optimum& o, std::ostream& out) {
   if (!rq.json.empty()) {
-    detail::write_output_file(rq.json, optimum_to_json(rq, o).dump(2) + "\n");
+    granum::write_output_file(rq.json, optimum_to_json(rq, o).dump(2) + "\n");
     out << "\nwrote " << rq.json << "\n";
   }
   if (!rq.plot_dir.empty() && o.box.dims() >= 2) {

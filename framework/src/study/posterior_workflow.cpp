@@ -127,16 +127,16 @@ void run_posterior(const PosteriorRequest& rq, std::ostream& out) {
     j["predictions"] = predictions_to_json(preds);
     if (band) j["solution_set"] = band_to_json(pb, *band);
     j["seed"] = o.mcmc.seed;
-    detail::write_output_file(rq.json, j.dump(2) + "\n");
+    granum::write_output_file(rq.json, j.dump(2) + "\n");
     out << "\nwrote " << rq.json << "\n";
   }
   if (!rq.samples.empty()) {
-    detail::write_output_file(rq.samples, samples_csv(pb, post));
+    granum::write_output_file(rq.samples, samples_csv(pb, post));
     out << "wrote " << rq.samples << "\n";
   }
   if (!rq.svg.empty()) {
     if (!post.hdr) throw std::invalid_argument("--svg needs two calibrated parameters");
-    detail::write_output_file(rq.svg, posterior_svg(pb, post, pb.terms[0], band ? &*band : nullptr));
+    granum::write_output_file(rq.svg, posterior_svg(pb, post, pb.terms[0], band ? &*band : nullptr));
     out << "wrote " << rq.svg << "\n";
   }
 }

@@ -11,12 +11,6 @@ namespace granum::trace {
 
 namespace fs = std::filesystem;
 
-namespace {
-void write_sim_output(const fs::path& p, const std::string& content) {
-  if (p.has_parent_path()) fs::create_directories(p.parent_path());
-  granum::write_file_atomically(p, content);
-}
-}  // namespace
 
 void run_and_write_simulation_trace(const SimTraceSpec& spec, const SimTraceOptions& options, std::ostream& out) {
   const SimTraceResult r = run_simulation_trace(spec, options);
@@ -27,8 +21,8 @@ void run_and_write_simulation_trace(const SimTraceSpec& spec, const SimTraceOpti
   j["data"] = spec.data_as_written;
   if (spec.json.has_parent_path()) fs::create_directories(spec.json.parent_path());
   io::write_json(spec.json, j);
-  if (!spec.report.empty()) write_sim_output(spec.report, sim_trace_to_markdown(r, spec.title));
-  if (!spec.plot.empty()) write_sim_output(spec.plot, sim_residual_plot_svg(r));
+  if (!spec.report.empty()) granum::write_output_file(spec.report, sim_trace_to_markdown(r, spec.title));
+  if (!spec.plot.empty()) granum::write_output_file(spec.plot, sim_residual_plot_svg(r));
   out << r.decision << "\n";
 }
 

@@ -20,22 +20,16 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void write_text(const std::string& path, const std::string& content) {
-  const fs::path p(path);
-  if (p.has_parent_path()) fs::create_directories(p.parent_path());
-  granum::write_file_atomically(p, content);
-}
-
 // OUT.svg (residual per condition), and next to it OUT_boxcox.svg and, with a run order column, OUT_run_order.svg.
 void write_plots(const std::string& plot, const TraceResult& r, std::ostream& notes) {
-  write_text(plot, residual_plot_svg(r));
+  granum::write_output_file(plot, residual_plot_svg(r));
   const fs::path p(plot);
   auto beside = [&](const char* suffix) {
     return (p.parent_path() / (p.stem().string() + suffix + p.extension().string())).string();
   };
-  if (const std::string svg = boxcox_profile_svg(r); !svg.empty()) write_text(beside("_boxcox"), svg);
+  if (const std::string svg = boxcox_profile_svg(r); !svg.empty()) granum::write_output_file(beside("_boxcox"), svg);
   else notes << "granum trace: note: no Box-Cox plot: " << r.boxcox_profile.message << "\n";
-  if (const std::string svg = run_order_svg(r); !svg.empty()) write_text(beside("_run_order"), svg);
+  if (const std::string svg = run_order_svg(r); !svg.empty()) granum::write_output_file(beside("_run_order"), svg);
 }
 
 // A constant response has no residual to trace: any test on it would read rounding noise.
@@ -72,7 +66,7 @@ void run_trace_spec(const TraceSpec& spec, std::ostream& out, std::ostream& note
     if (fs::path(spec.json).has_parent_path()) fs::create_directories(fs::path(spec.json).parent_path());
     io::write_json(spec.json, j);
   }
-  if (!spec.report.empty()) write_text(spec.report, trace_to_markdown(r, spec.title));
+  if (!spec.report.empty()) granum::write_output_file(spec.report, trace_to_markdown(r, spec.title));
   if (!spec.plot.empty()) write_plots(spec.plot, r, notes);
   // Asked for no file: the report is the answer, on the terminal.
   if (spec.json.empty() && spec.report.empty() && spec.plot.empty()) out << trace_to_markdown(r, spec.title);
