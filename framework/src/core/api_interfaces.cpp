@@ -12,6 +12,7 @@
 namespace granum {
 
 ContactModel::~ContactModel() = default;
+Real ContactModel::reach(Real) const { return 0; }
 ShapeGenerator::~ShapeGenerator() = default;
 Wall::~Wall() = default;
 Integrator::~Integrator() = default;

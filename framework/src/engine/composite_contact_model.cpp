@@ -28,10 +28,6 @@ void CompositeContactModel::add(Owned<ContactModel> model, const std::string& wh
   if (info.slot == ContactSlot::full)
     throw ConfigError(SourceLocation{}, where,
                       "a complete contact model (preset) cannot be one slot of a composite; use it alone");
-  if (info.cohesive)
-    throw ConfigError(SourceLocation{}, where,
-                      "cohesive sub-model needs a contact margin (contacts beyond touching), which the engine does "
-                      "not provide");
   for (const auto& s : slots_)
     if (s.slot == info.slot)
       throw ConfigError(SourceLocation{}, where,
@@ -60,8 +56,15 @@ ContactModelInfo CompositeContactModel::info() const {
     kernels::merge_schema(i.material_params, si.material_params);
     kernels::merge_schema(i.pair_params, si.pair_params);
     i.history_doubles += si.history_doubles;
+    i.cohesive = i.cohesive || si.cohesive;
   }
   return i;
+}
+
+Real CompositeContactModel::reach(Real largest_radius) const {
+  Real r = 0;
+  for (const auto& s : slots_) r = std::max(r, s.model->reach(largest_radius));
+  return r;
 }
 
 void CompositeContactModel::prepare(const MaterialTable& materials, const InteractionTable& pairs) {

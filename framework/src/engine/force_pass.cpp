@@ -66,7 +66,7 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
   std::size_t n = 0;
   for (std::size_t k = begin; k < pend; ++k) {
     const std::size_t i = static_cast<std::size_t>(pi[k]), j = static_cast<std::size_t>(pj[k]);
-    const Real rs = sp.radius[i] + sp.radius[j];
+    const Real rs = sp.radius[i] + sp.radius[j] + reach;  // reach 0: touching; > 0: also across a gap below it
     const Real d2 = (sp.x[i] - sp.x[j]).squaredNorm();
     const bool touching = (d2 < rs * rs) & (d2 != 0);
     touch[k] = static_cast<std::uint8_t>(touch[k] * touching);
@@ -152,6 +152,7 @@ void Simulation::Impl::process_chunk(std::size_t chunk_id, Scratch& sc, const St
   batch.history_stride = H;
   batch.history_offset = 0;
   batch.overwrite = overwrite_outputs;
+  batch.beyond_touch = reach > 0;
   s.contact->compute(batch, ctx);
   Real e = 0;
   co.resize(n);  // grows to the largest chunk once; no allocation in the steady state

@@ -197,6 +197,7 @@ void Simulation::Impl::rebuild_pairs() {
   const auto& sp = st.spheres;
   const std::size_t n = sp.size();
   const int* dims = grid_dims;
+  const Real search_margin = skin + reach;  // the Verlet skin, and the gap across which the contact model acts
 #pragma omp for schedule(dynamic)
   for (std::size_t bk = 0; bk < pair_blocks; ++bk) {
     auto& out = block_pairs[bk];
@@ -221,7 +222,7 @@ void Simulation::Impl::rebuild_pairs() {
             // each pair once, from the sphere of the body with the lower id (not the lower index: a renumbering
             // must not turn a contact around, its history is oriented), and none within a body
             if (c.body_id <= id_i) continue;
-            const Real cut = ri + c.r + skin;
+            const Real cut = ri + c.r + search_margin;
             const Real dx = c.x - xi.x(), dy = c.y - xi.y(), dz = c.z - xi.z();
             if (dx * dx + dy * dy + dz * dz < cut * cut) js.push_back(c.index);
           }
@@ -255,7 +256,7 @@ void Simulation::Impl::rebuild_merge() {
   std::vector<WallCandidate> tmp;
   for (std::size_t w = 0; w < wall_ptrs.size(); ++w) {
     tmp.clear();
-    wall_ptrs[w]->find_candidates(sp, skin, tmp);
+    wall_ptrs[w]->find_candidates(sp, skin + reach, tmp);
     std::sort(tmp.begin(), tmp.end(), [](const WallCandidate& a, const WallCandidate& b) {
       return key_less(a.sphere, a.feature, b.sphere, b.feature);
     });

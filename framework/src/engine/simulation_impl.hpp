@@ -71,6 +71,9 @@ struct Simulation::Impl {
   std::vector<std::vector<Index>> wall_part_mat;
   mutable SimView view;
   Real dt = 0, t_rayleigh = std::numeric_limits<Real>::infinity(), skin = 0, cell = 0, r_max = 0;
+  // How far beyond touching the contact model acts (ContactModel::reach, m; 0 for every law that needs touching
+  // spheres): pairs and wall contacts with a gap below it go to the model too, with overlap = -gap.
+  Real reach = 0;
   Real time = 0;
   long long step = 0;
   int threads = 1;

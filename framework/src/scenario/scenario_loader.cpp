@@ -390,6 +390,20 @@ void resolve_contact(Ctx& c) {
     in.valid = c.diags.size() == before;
     c.sc.contact.push_back(std::move(in));
   }
+  // cohesion/jkr adds F_JKR - F_Hertz to the normal slot: only over normal/hertz is the sum a JKR contact
+  const auto slot_type = [&](const char* name) -> const Instance* {
+    for (const auto& in : c.sc.contact)
+      if (in.name == name) return &in;
+    return nullptr;
+  };
+  const Instance* coh = slot_type("cohesion");
+  const Instance* nor = slot_type("normal");
+  if (coh && nor && coh->type == "cohesion/jkr" && nor->type != "normal/hertz")
+    c.diags.error(coh->where, "contact.cohesion",
+                  fmt::format("cohesion \"jkr\" corrects a Hertz contact into a JKR one; normal = \"{}\" is not "
+                              "\"hertz\"",
+                              nor->type.substr(nor->type.find('/') + 1)),
+                  {"use normal = \"hertz\" with cohesion = \"jkr\", or cohesion = \"sjkr\" with another normal law"});
 }
 
 }  // namespace

@@ -42,6 +42,7 @@ void DrumWall::find_candidates(const SphereArrays& sp, Real skin, std::vector<Wa
 void DrumWall::evaluate(const SphereArrays& sp, std::span<const WallCandidate> cand,
                         std::span<WallContactGeom> out) const {
   const bool spinning = omega_ != 0 && time_ > c_.start_time;
+  const Real reach = contact_reach();  // a gap below it counts (overlap = -gap), for models that act across one
   const Vec3 w = spinning ? Vec3(omega_ * axis_) : Vec3::Zero();
   for (std::size_t k = 0; k < cand.size(); ++k) {
     WallContactGeom& g = out[k];
@@ -58,7 +59,7 @@ void DrumWall::evaluate(const SphereArrays& sp, std::span<const WallCandidate> c
     switch (cand[k].feature) {
       case 0: {  // shell
         const Real ov = rho + r - radius_;
-        if (ov > 0 && s > 0 && s < c_.inner_length && rho > 0) {
+        if (ov > -reach && s > 0 && s < c_.inner_length && rho > 0) {
           const Vec3 u = radial / rho;
           g.touching = true;
           g.overlap = ov;
@@ -69,7 +70,7 @@ void DrumWall::evaluate(const SphereArrays& sp, std::span<const WallCandidate> c
       }
       case 1: {  // base, normal +a
         const Real ov = r - s;
-        if (ov > 0 && rho < radius_ && s > -r) {
+        if (ov > -reach && rho < radius_ && s > -r) {
           g.touching = true;
           g.overlap = ov;
           g.n = axis_;
@@ -79,7 +80,7 @@ void DrumWall::evaluate(const SphereArrays& sp, std::span<const WallCandidate> c
       }
       case 2: {  // cover, normal -a
         const Real ov = r - (c_.inner_length - s);
-        if (ov > 0 && rho < radius_ && c_.inner_length - s > -r) {
+        if (ov > -reach && rho < radius_ && c_.inner_length - s > -r) {
           g.touching = true;
           g.overlap = ov;
           g.n = -axis_;

@@ -75,7 +75,7 @@ void PlaneWall::evaluate(const SphereArrays& sp, std::span<const WallCandidate> 
       ov = r - dn;
       n = n_;
     }
-    if (ov <= 0) continue;
+    if (ov <= -contact_reach()) continue;  // a gap below the contact reach counts (overlap = -gap)
     g.touching = true;
     g.overlap = ov;
     g.n = n;

@@ -195,6 +195,7 @@ void StlWall::evaluate(const SphereArrays& sp, std::span<const WallCandidate> ca
     const Vec3 xw = sp.x[static_cast<std::size_t>(s)];
     const Vec3 x = motion_.inverse(xw, time_);
     const Real r = sp.radius[static_cast<std::size_t>(s)];
+    const Real r_reach = r + contact_reach();  // a gap below the contact reach counts (overlap = -gap)
     hits.clear();
     for (std::size_t c = k; c < e; ++c) {
       WallContactGeom& g = out[c];
@@ -205,7 +206,7 @@ void StlWall::evaluate(const SphereArrays& sp, std::span<const WallCandidate> ca
                                                 mesh_.vertices[tri[2]], f);
       const Vec3 d = x - cp;
       const Real dist2 = d.squaredNorm();
-      if (dist2 >= r * r || dist2 == 0) continue;
+      if (dist2 >= r_reach * r_reach || dist2 == 0) continue;
       const Real dist = std::sqrt(dist2);
       g.touching = true;
       g.overlap = r - dist;

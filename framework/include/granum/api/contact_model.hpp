@@ -8,6 +8,11 @@
 // particle); overlap > 0; v_rel is the velocity of i's material point at the contact minus j's (negative v_rel·n on
 // approach); lever arms c_i = r_i − overlap/2 from each sphere centre to the contact point. The model writes the force
 // on i (j receives −force) and the torques about each SPHERE centre; the core moves them onto the clump bodies.
+//
+// Contacts beyond touching: a model whose reach() is positive (a cohesive law acting across a gap: a JKR neck, a
+// liquid bridge) gets every pair whose gap is below the reach, with overlap = −gap <= 0 for the pairs that do not
+// touch, and the batch says so (ContactBatch::beyond_touch). A law that acts only while the spheres overlap then
+// skips those contacts and clears its history (BatchedContactModel does it for every such law).
 #include <span>
 #include <string>
 #include <vector>
@@ -24,7 +29,7 @@ GRANUM_API const char* to_string(ContactSlot s);
 
 struct ContactIn {
   Vec3 n;          // unit normal, j -> i
-  Real overlap;    // > 0, m
+  Real overlap;    // > 0, m (<= 0: a gap of -overlap, only in a batch with beyond_touch)
   Vec3 v_rel;      // relative velocity of the contact points (i minus j), m/s
   Vec3 omega_i;    // angular velocity of i's body, rad/s
   Vec3 omega_j;    // of j's body (zero for walls)
@@ -147,6 +152,9 @@ struct ContactBatch {
   // field instead of adding to it. The core sets it only for a model whose info() says overwrites_outputs; every
   // other model gets out[] cleared (composites: each slot adds its part).
   bool overwrite = false;
+  // true: the contact model reaches beyond touching (ContactModel::reach() > 0) and some contacts may have
+  // overlap <= 0 (a gap). A law that acts only on touching contacts skips them and clears its history.
+  bool beyond_touch = false;
   std::size_t size() const { return count; }
   ContactIn input(std::size_t k) const { return in[k / kContactBlock].get(static_cast<int>(k % kContactBlock)); }
   ContactOut output(std::size_t k) const { return out[k / kContactBlock].get(static_cast<int>(k % kContactBlock)); }
@@ -168,7 +176,7 @@ struct ContactModelInfo {
   ParamSchema material_params;  // keys each [materials.*] table must provide (beyond the core's G, nu, rho)
   ParamSchema pair_params;      // keys of [interactions."a-b"]
   int history_doubles = 0;      // per-contact state this model keeps
-  bool cohesive = false;        // may act beyond touching (needs a contact margin)
+  bool cohesive = false;        // may act beyond touching (its reach() may be positive)
   // compute() honours ContactBatch::overwrite (sets every field of out[] then): the core skips clearing the
   // outputs, a store of 48 doubles per 4 contacts that the model would read back at once (< 1 % of a step).
   bool overwrites_outputs = false;
@@ -183,6 +191,10 @@ class GRANUM_API ContactModel {
   // Adds this model's contribution to out[] for the whole batch. Slots run in the order normal, cohesion,
   // tangential, rolling: later slots read out[k].fn. `full` models do everything.
   virtual void compute(ContactBatch& batch, const StepContext& ctx) const = 0;
+  // After prepare(): the largest gap (m) across which this model acts between spheres of radius at most
+  // `largest_radius` (and between such a sphere and a wall). 0 (the default): only touching contacts. The core
+  // widens its neighbour search and its wall contacts by it.
+  virtual Real reach(Real largest_radius) const;
 };
 
 }  // namespace granum

@@ -21,11 +21,12 @@ struct WallCandidate {
   Index feature;
 };
 
-// Exact contact geometry for one candidate; `touching` false when the sphere is clear of the feature this step.
+// Exact contact geometry for one candidate; `touching` false when the sphere is clear of the feature this step (by
+// more than the wall's contact_reach(): within it, `touching` is true with overlap = -gap <= 0).
 struct WallContactGeom {
   bool touching = false;
   Vec3 n = Vec3::Zero();          // unit normal from the wall into the particle
-  Real overlap = 0;               // m
+  Real overlap = 0;               // m (<= 0: a gap below the contact reach)
   Vec3 point = Vec3::Zero();      // contact point on the wall surface, world
   Vec3 wall_velocity = Vec3::Zero();  // velocity of the wall's material point at `point`
   Index part = 0;                 // wall part (material slot): drum 0 shell, 1 base, 2 cover
@@ -65,11 +66,19 @@ class GRANUM_API Wall {
   virtual Frame frame() const { return {}; }
   // Angular velocity of the wall's rigid motion (rad/s, world), for regime estimates.
   virtual Vec3 angular_velocity() const { return Vec3::Zero(); }
+  // How far beyond touching a contact counts (m): the core sets the contact model's reach before the run (0 for
+  // a model that acts only on touching spheres). evaluate() reports a sphere whose gap to the surface is below it
+  // as touching, with overlap = -gap.
+  void set_contact_reach(Real reach) { reach_ = reach; }
+  Real contact_reach() const { return reach_; }
   // Upper bound of how fast the wall's surface moves IN SPACE (m/s) at the current time; the engine adds
   // bound * dt to the displacement that triggers a neighbour rebuild (candidates are found with a skin). 0 for a
   // static wall or one whose surface maps onto itself (a drum spinning about its axis). The default, +infinity,
   // is always correct (candidates rebuilt every step) but slow.
   virtual Real surface_speed_bound() const { return std::numeric_limits<Real>::infinity(); }
+
+ private:
+  Real reach_ = 0;
 };
 
 }  // namespace granum

@@ -16,8 +16,8 @@ class GRANUM_API CompositeContactModel final : public ContactModel {
  public:
   CompositeContactModel() = default;
   ~CompositeContactModel() override;
-  // Adds a model to the slot it declares (info().slot). Throws ConfigError for a `full` model, a second model in a
-  // slot, or a cohesive model (this engine detects contacts only at overlap > 0; it has no contact margin).
+  // Adds a model to the slot it declares (info().slot). Throws ConfigError for a `full` model or a second model in a
+  // slot. A slot model with a reach (cohesion across a gap) makes the composite's reach: the largest of its slots'.
   void add(Owned<ContactModel> model, const std::string& where = "contact");
   // Throws ConfigError when no normal model was added.
   void validate() const;
@@ -25,6 +25,7 @@ class GRANUM_API CompositeContactModel final : public ContactModel {
   ContactModelInfo info() const override;
   void prepare(const MaterialTable& materials, const InteractionTable& pairs) override;
   void compute(ContactBatch& batch, const StepContext& ctx) const override;
+  Real reach(Real largest_radius) const override;
 
  private:
   struct Slot {

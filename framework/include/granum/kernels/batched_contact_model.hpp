@@ -13,10 +13,16 @@
 // eval ADDS to out.force/torque_i/torque_j; a normal law also sets out.fn and out.fn_elastic.
 // Optionally also eval_lanes(), the same law over kLanes contacts at once (lanes.hpp); compute() then runs block by
 // block on SIMD lanes.
+// A law that acts across a gap (cohesion beyond touching) also has
+//   Real reach(const Pair&, Real largest_radius) const;   // the largest gap (m) at which it acts for this pair
+// and handles overlap <= 0 itself. Every other law acts on touching contacts only: in a batch with beyond_touch,
+// BatchedContactModel skips its contacts with overlap <= 0 and clears its history doubles there (the law never sees
+// a gap).
 //
 // Compose<Normal, Tangential, Rolling> fuses three laws into one (compile-time composition, one pass, history
 // concatenated normal|tangential|rolling). Presets such as hertz_mindlin are BatchedContactModel<Compose<...>>.
 #include <algorithm>
+#include <concepts>
 #include <vector>
 
 #include "granum/api/contact_model.hpp"
@@ -30,6 +36,12 @@ template <class L>
 concept LaneLaw = requires(const L& law, const ContactLanes& c, OutLanes& o, Real* const* h,
                            const typename L::Pair* const* p, const StepContext& ctx) {
   law.eval_lanes(c, o, h, p, ctx);
+};
+
+// A law that acts across a gap (see above).
+template <class L>
+concept ReachLaw = requires(const L& law, const typename L::Pair& p, Real r) {
+  { law.reach(p, r) } -> std::convertible_to<Real>;
 };
 
 template <class N, class T, class R>
@@ -105,9 +117,16 @@ class BatchedContactModel final : public ContactModel {
     i.slot = Law::kSlot;
     i.pair_params = Law::pair_params();
     i.history_doubles = Law::kHistory;
-    i.cohesive = false;
+    i.cohesive = ReachLaw<Law>;
     i.overwrites_outputs = Law::kSlot == ContactSlot::full;  // a full law starts from zero outputs (below)
     return i;
+  }
+
+  Real reach(Real largest_radius) const override {
+    Real r = 0;
+    if constexpr (ReachLaw<Law>)
+      for (const auto& p : table_) r = std::max<Real>(r, law_.reach(p, largest_radius));
+    return r;
   }
 
   void prepare(const MaterialTable& materials, const InteractionTable& pairs) override {
@@ -125,6 +144,12 @@ class BatchedContactModel final : public ContactModel {
     const typename Law::Pair* table = table_.data();
     const std::size_t stride = static_cast<std::size_t>(batch.history_stride);
     Real* h = batch.history ? batch.history + batch.history_offset : nullptr;
+    if constexpr (!ReachLaw<Law>) {
+      if (batch.beyond_touch) {
+        compute_touching(batch, table, h, stride, ctx);
+        return;
+      }
+    }
     if constexpr (kForm == LoopForm::automatic && LaneLaw<Law>) {
       compute_lanes(batch, table, h, stride, ctx);
       return;
@@ -149,24 +174,61 @@ class BatchedContactModel final : public ContactModel {
   // material pair and history of the batch's last contact, so every read stays in bounds) and never read.
   [[gnu::flatten]] void compute_lanes(ContactBatch& batch, const typename Law::Pair* table, Real* h,
                                       std::size_t stride, const StepContext& ctx) const {
+    const std::size_t n = batch.size();
+    for (std::size_t b = 0, k0 = 0; k0 < n; ++b, k0 += kLanes) lane_block(batch, b, table, h, stride, ctx);
+  }
+
+  void lane_block(ContactBatch& batch, std::size_t b, const typename Law::Pair* table, Real* h, std::size_t stride,
+                  const StepContext& ctx) const
+    requires(LaneLaw<Law>)
+  {
     Real scratch[kLanes][Law::kHistory > 0 ? Law::kHistory : 1] = {};
+    const std::size_t k0 = b * kLanes;
+    const std::size_t count = std::min<std::size_t>(kLanes, batch.size() - k0);
+    const ContactInBlock& in = batch.in[b];
+    const typename Law::Pair* p[kLanes];
+    Real* hl[kLanes];
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      const std::size_t lv = std::min(l, count - 1);  // a lane with a contact: itself; past the count: the last
+      p[l] = &table[in.pair[lv]];
+      hl[l] = scratch[l];
+      if (h && l < count) hl[l] = h + (k0 + l) * stride;
+      else if (h) std::copy_n(h + (k0 + lv) * stride, Law::kHistory, scratch[l]);
+    }
+    const ContactLanes c = load_lanes(in);
+    OutLanes o = batch.overwrite ? zero_out_lanes() : load_lanes(batch.out[b]);
+    law_.eval_lanes(c, o, hl, p, ctx);
+    store_lanes(o, batch.out[b]);
+  }
+
+  // A batch with contacts beyond touching (the composite holds a law with a reach): this law acts on the touching
+  // contacts only. A block whose contacts all touch runs as usual (on lanes where the law has them); in a block with
+  // a gap, contact by contact, skipping the gaps, whose history doubles of this law are cleared (a contact that
+  // opened a gap starts afresh when it touches again, as one that left the neighbour list does).
+  [[gnu::flatten]] void compute_touching(ContactBatch& batch, const typename Law::Pair* table, Real* h,
+                                         std::size_t stride, const StepContext& ctx) const {
     const std::size_t n = batch.size();
     for (std::size_t b = 0, k0 = 0; k0 < n; ++b, k0 += kLanes) {
       const std::size_t count = std::min<std::size_t>(kLanes, n - k0);
-      const ContactInBlock& in = batch.in[b];
-      const typename Law::Pair* p[kLanes];
-      Real* hl[kLanes];
-      for (std::size_t l = 0; l < kLanes; ++l) {
-        const std::size_t lv = std::min(l, count - 1);  // a lane with a contact: itself; past the count: the last
-        p[l] = &table[in.pair[lv]];
-        hl[l] = scratch[l];
-        if (h && l < count) hl[l] = h + (k0 + l) * stride;
-        else if (h) std::copy_n(h + (k0 + lv) * stride, Law::kHistory, scratch[l]);
+      bool all = true;
+      for (std::size_t l = 0; l < count; ++l) all = all && batch.in[b].overlap[l] > 0;
+      if constexpr (kForm == LoopForm::automatic && LaneLaw<Law>) {
+        if (all) {
+          lane_block(batch, b, table, h, stride, ctx);
+          continue;
+        }
       }
-      const ContactLanes c = load_lanes(in);
-      OutLanes o = batch.overwrite ? zero_out_lanes() : load_lanes(batch.out[b]);
-      law_.eval_lanes(c, o, hl, p, ctx);
-      store_lanes(o, batch.out[b]);
+      for (std::size_t k = k0; k < k0 + count; ++k) {
+        const ContactIn c = batch.input(k);
+        if (!(c.overlap > 0)) {
+          if (h) std::fill_n(h + k * stride, Law::kHistory, Real(0));
+          if (batch.overwrite) batch.set_output(k, ContactOut{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), 0, 0, 0});
+          continue;
+        }
+        ContactOut o = batch.overwrite ? ContactOut{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), 0, 0, 0} : batch.output(k);
+        law_.eval(c, o, h ? h + k * stride : nullptr, table[c.pair], ctx);
+        batch.set_output(k, o);
+      }
     }
   }
 
