@@ -29,7 +29,14 @@ if [ "$reduced" = "1" ]; then
 fi
 
 # measured.csv at A = 0.5 and the given grain-y friction (two runs at a time; rows in a fixed order); further
-# arguments are more --set options (they name the data folder's variant with the third argument).
+# arguments are more --set options (they name the data folder's variant with the third argument). Only a drum with
+# the y base plate has a grain-y contact: the grain-y settings (its friction, its cohesion with the composite
+# contact that is the declared one at zero cohesion) cannot change a w, x or z run, so those rows are the plain
+# data's runs at the same seeds, run once (the data sets differ at the y plate only). The traces check that this
+# holds bit for bit: a candidate that acts at grain-y has a signature of exactly 0 at w, x and z (below).
+data_dir() {  # data_dir MATERIAL YF TAG SEED
+  if [ "$1" = y ]; then echo "$work/data/$3.$1.$2.$4"; else echo "$work/data/plain.$1.$4"; fi
+}
 measure() {
   local out="$1" yf="$2" tag="${3:-plain}" m s
   shift 3 || shift $#
@@ -39,7 +46,10 @@ measure() {
   [ "$reduced" = "1" ] && extra=(--set simulation.duration=0.7 --set observers.aor.start=0.3 --set observers.aor.samples=4 --set inserters.fill.count=100)
   for m in w x y z; do
     for s in $seeds; do
-      local dir="$work/data/$tag.$m.$yf.$s"
+      local dir
+      dir=$(data_dir "$m" "$yf" "$tag" "$s")
+      [ "$m" != y ] && [ "$tag" != plain ] && continue  # the plain data's run (measured first)
+      [ "$m" != y ] && [ -s "$dir/results.json" ] && continue
       "$granum" run "$work/drum.toml" --output "$dir" --force --threads 1 --set "walls.drum.base_material=\"$m\"" \
         --set 'interactions."grain-grain".static_friction=0.5' --set "interactions.\"grain-y\".static_friction=$yf" \
         --set "simulation.seed=$s" "${extra[@]}" "${more[@]}" > "$dir.log" 2>&1 &
@@ -50,7 +60,8 @@ measure() {
   echo "material,rpm,seed,aor_deg" > "$out.tmp"
   for m in w x y z; do
     for s in $seeds; do
-      local dir="$work/data/$tag.$m.$yf.$s"
+      local dir
+      dir=$(data_dir "$m" "$yf" "$tag" "$s")
       test -s "$dir/results.json" || { cat "$dir.log"; exit 1; }
       python3 -c "import json,sys; print('$m,15,$s,%.6f' % json.load(open('$dir/results.json'))['results']['aor.aor_mean_deg'])" >> "$out.tmp"
     done
@@ -86,6 +97,14 @@ if reduced:
     print("reduced: the positive trace ran and wrote its report")
     sys.exit(0)
 pos, conf, neg, coh, cohneg = (json.load(open(f"{out}/{n}.json")) for n in names)
+# The data sets share their w, x and z runs (measure above): a grain-y setting, the friction or the cohesion with
+# the composite contact, leaves a drum without a y plate bit for bit the same (its probe runs equal the start runs).
+for j, name in ((pos, "y_friction"), (coh, "y_cohesion"), (conf, "y_rolling")):
+    for c in j["per_condition"]:
+        if c["values"]["material"] != "y":
+            assert c["signature"][name] == 0.0, (name, c["condition"], c["signature"][name])
+        else:
+            assert c["signature"][name] != 0.0, (name, c["condition"])
 # Positive control.
 assert pos["residual"]["significant"], pos["residual"]
 assert pos["ranking"][0]["name"] == "y_friction", [r["name"] for r in pos["ranking"]]

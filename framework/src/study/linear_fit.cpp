@@ -25,7 +25,7 @@ LinearFit fit_linear(const Eigen::MatrixXd& x, const Eigen::VectorXd& z, double 
 }
 
 LinearFit fit_linear_rows(const Eigen::MatrixXd& x_all, const Eigen::VectorXd& z_all, const std::vector<int>& rows,
-                          double tolerance) {
+                          double tolerance, bool covariance) {
   if (z_all.size() != x_all.rows()) throw std::invalid_argument("fit_linear: X and z differ in rows");
   const long n = static_cast<long>(rows.size());
   const long p = x_all.cols();
@@ -41,22 +41,22 @@ LinearFit fit_linear_rows(const Eigen::MatrixXd& x_all, const Eigen::VectorXd& z
   f.aliased.assign(static_cast<std::size_t>(p), false);
   f.xtx_inverse = Eigen::MatrixXd::Zero(p, p);
 
-  // Rank detection in column order.
+  // Rank detection in column order: the first `nq` columns of q are the orthonormalised kept columns.
   std::vector<int> kept;
-  Eigen::MatrixXd q(n, 0);
+  Eigen::MatrixXd q(n, p);
+  Eigen::VectorXd v(n);
+  long nq = 0;
   for (long j = 0; j < p; ++j) {
-    Eigen::VectorXd v = x.col(j);
+    v = x.col(j);
     const double norm0 = v.norm();
     for (int pass = 0; pass < 2; ++pass)  // twice is enough (Kahan's "twice is enough" reorthogonalisation)
-      for (long c = 0; c < q.cols(); ++c) v -= q.col(c).dot(v) * q.col(c);
+      for (long c = 0; c < nq; ++c) v -= q.col(c).dot(v) * q.col(c);
     const double norm = v.norm();
-    if (!(norm0 > 0) || norm <= tolerance * norm0 * std::max(1.0, std::sqrt(static_cast<double>(n))) ||
-        q.cols() >= n) {
+    if (!(norm0 > 0) || norm <= tolerance * norm0 * std::max(1.0, std::sqrt(static_cast<double>(n))) || nq >= n) {
       f.aliased[static_cast<std::size_t>(j)] = true;
       continue;
     }
-    q.conservativeResize(Eigen::NoChange, q.cols() + 1);
-    q.col(q.cols() - 1) = v / norm;
+    q.col(nq++) = v / norm;
     kept.push_back(static_cast<int>(j));
   }
   f.rank = static_cast<int>(kept.size());
@@ -69,11 +69,12 @@ LinearFit fit_linear_rows(const Eigen::MatrixXd& x_all, const Eigen::VectorXd& z
   // QR for the coefficients (accurate), normal-equation inverse for the covariance.
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(xk);
   const Eigen::VectorXd b = qr.solve(z);
-  const Eigen::MatrixXd inv = (xk.transpose() * xk).ldlt().solve(Eigen::MatrixXd::Identity(f.rank, f.rank));
-  for (int c = 0; c < f.rank; ++c) {
-    f.beta(kept[static_cast<std::size_t>(c)]) = b(c);
-    for (int d = 0; d < f.rank; ++d)
-      f.xtx_inverse(kept[static_cast<std::size_t>(c)], kept[static_cast<std::size_t>(d)]) = inv(c, d);
+  for (int c = 0; c < f.rank; ++c) f.beta(kept[static_cast<std::size_t>(c)]) = b(c);
+  if (covariance) {
+    const Eigen::MatrixXd inv = (xk.transpose() * xk).ldlt().solve(Eigen::MatrixXd::Identity(f.rank, f.rank));
+    for (int c = 0; c < f.rank; ++c)
+      for (int d = 0; d < f.rank; ++d)
+        f.xtx_inverse(kept[static_cast<std::size_t>(c)], kept[static_cast<std::size_t>(d)]) = inv(c, d);
   }
   f.sse = (z - xk * b).squaredNorm();
   return f;

@@ -32,6 +32,27 @@ void set_design(Surrogate& s, const Eigen::MatrixXd& x_actual) {
   if (cod.rank() < xtx.rows()) throw std::invalid_argument("surrogate: the design does not support the model (X'X singular)");
   s.xtx_inv = cod.pseudoInverse();
 }
+
+// Welch-Satterthwaite: df of a sum of two independently estimated variances (the measurement's a, the
+// surrogate's v).
+void combine_noise(const Observation& data, double a, double v, double dv, double& scale, double& df) {
+  scale = std::sqrt(a + v);
+  const double da = data.df();
+  const double denom = (std::isfinite(da) ? a * a / da : 0.0) + (std::isfinite(dv) ? v * v / dv : 0.0);
+  df = denom > 0 ? (a + v) * (a + v) / denom : kInf;
+}
+
+// Scratch vectors of LikelihoodTerm::log_likelihood, the inner loop of the samplers and the profile likelihoods:
+// one set per thread (chains may run in parallel), resized only when the sizes change, so that an evaluation
+// allocates nothing. It performs the same operations as factors(), Surrogate::predict() and variance().
+struct LikelihoodScratch {
+  Eigen::VectorXd x, coded, x0, ax0;
+  Eigen::RowVectorXd row;
+};
+LikelihoodScratch& likelihood_scratch() {
+  thread_local LikelihoodScratch s;
+  return s;
+}
 }  // namespace
 
 double Surrogate::variance(const Eigen::VectorXd& actual) const {
@@ -141,19 +162,29 @@ Eigen::VectorXd LikelihoodTerm::factors(const Eigen::VectorXd& theta) const {
 }
 
 void LikelihoodTerm::noise(const Eigen::VectorXd& theta, double& scale, double& df) const {
-  const double a = data.var_of_mean();
-  const double v = surrogate->variance(factors(theta));
-  scale = std::sqrt(a + v);
-  // Welch-Satterthwaite: df of a sum of two independently estimated variances.
-  const double da = data.df(), dv = surrogate->df;
-  const double denom = (std::isfinite(da) ? a * a / da : 0.0) + (std::isfinite(dv) ? v * v / dv : 0.0);
-  df = denom > 0 ? (a + v) * (a + v) / denom : kInf;
+  combine_noise(data, data.var_of_mean(), surrogate->variance(factors(theta)), surrogate->df, scale, df);
 }
 
 double LikelihoodTerm::log_likelihood(const Eigen::VectorXd& theta) const {
+  // noise() and predict() in one pass over one model row, without allocating (likelihood_scratch()).
+  LikelihoodScratch& s = likelihood_scratch();
+  const Surrogate& sur = *surrogate;
+  s.x.resize(static_cast<long>(parameter.size()));
+  for (std::size_t f = 0; f < parameter.size(); ++f)
+    s.x(static_cast<long>(f)) = parameter[f] >= 0 ? theta(parameter[f]) : fixed[f];
+  sur.model.to_coded_into(s.x, s.coded);
+  model_row_into(sur.model.terms, s.coded, s.row);
+  double v = 0.0;
+  if (sur.xtx_inv.size() != 0 && sur.s2 != 0.0) {
+    s.x0.resize(static_cast<long>(sur.estimated.size()));
+    for (std::size_t c = 0; c < sur.estimated.size(); ++c) s.x0(static_cast<long>(c)) = s.row(sur.estimated[c]);
+    s.ax0.resize(sur.xtx_inv.rows());
+    s.ax0.noalias() = sur.xtx_inv * s.x0;
+    v = sur.s2 * s.x0.dot(s.ax0);
+  }
   double scale = 0, df = 0;
-  noise(theta, scale, df);
-  return log_student_t(data.mean - predict(theta), scale, df);
+  combine_noise(data, data.var_of_mean(), v, sur.df, scale, df);
+  return log_student_t(data.mean - s.row.dot(sur.model.coefficients), scale, df);
 }
 
 std::vector<std::string> CalibrationProblem::names() const {

@@ -1,6 +1,7 @@
 // Reports of a posterior: text, JSON, samples CSV, predictions of the measured conditions.
 #include "granum/study/posterior_report.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -50,8 +51,9 @@ std::vector<ConditionPrediction> condition_predictions(const CalibrationProblem&
     double s = 0;
     for (double m : mu) s += m;
     p.mean = s / static_cast<double>(mu.size());
-    p.low = sample_quantile(mu, tail);
-    p.high = sample_quantile(mu, 1 - tail);
+    std::sort(mu.begin(), mu.end());  // after the mean: the same sum in the draws' order
+    p.low = sorted_quantile(mu, tail);
+    p.high = sorted_quantile(mu, 1 - tail);
     const double frac = static_cast<double>(below) / static_cast<double>(count);
     p.p_value = std::min(1.0, 2 * std::min(frac, 1 - frac));
     out.push_back(p);

@@ -11,8 +11,12 @@
 namespace granum::study {
 
 double sample_quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
   std::sort(v.begin(), v.end());
+  return sorted_quantile(v, q);
+}
+
+double sorted_quantile(const std::vector<double>& v, double q) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
   const double pos = q * static_cast<double>(v.size() - 1);
   const auto i = static_cast<std::size_t>(std::floor(pos));
   const double f = pos - static_cast<double>(i);
@@ -25,12 +29,13 @@ Eigen::VectorXd maximize_in_box(const std::function<double(const Eigen::VectorXd
   const long d = x.size();
   Eigen::VectorXd step = 0.1 * (upper - lower);
   double fx = f(x);
+  Eigen::VectorXd y(d);  // the trial point, reused (no allocation per trial)
   for (int iter = 0; iter < 20000; ++iter) {
     bool improved = false;
     for (long j = 0; j < d; ++j) {
       if (!free[static_cast<std::size_t>(j)]) continue;
       for (double sgn : {1.0, -1.0}) {
-        Eigen::VectorXd y = x;
+        y = x;
         y(j) = std::clamp(x(j) + sgn * step(j), lower(j), upper(j));
         if (y(j) == x(j)) continue;
         const double fy = f(y);
@@ -121,11 +126,12 @@ PosteriorResult sample_posterior(const CalibrationProblem& problem, const Poster
     ParameterSummary s;
     s.name = r.names[j];
     std::vector<double> col(r.samples.col(j).data(), r.samples.col(j).data() + n);
+    std::sort(col.begin(), col.end());
     s.mean = mean(j);
     s.sd = std::sqrt(r.covariance(j, j));
-    s.median = sample_quantile(col, 0.5);
-    s.low = sample_quantile(col, tail);
-    s.high = sample_quantile(col, 1 - tail);
+    s.median = sorted_quantile(col, 0.5);
+    s.low = sorted_quantile(col, tail);
+    s.high = sorted_quantile(col, 1 - tail);
     s.prior_sd = problem.parameters[j].prior_sd();
     s.sd_ratio = s.sd / s.prior_sd;
     s.map = r.map(j);

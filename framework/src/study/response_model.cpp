@@ -20,13 +20,18 @@ double binomial(int n, int k) {
 }
 }  // namespace
 
-Eigen::RowVectorXd model_row(const std::vector<Term>& terms, const Eigen::VectorXd& coded) {
-  Eigen::RowVectorXd row(static_cast<long>(terms.size()));
+void model_row_into(const std::vector<Term>& terms, const Eigen::VectorXd& coded, Eigen::RowVectorXd& row) {
+  row.resize(static_cast<long>(terms.size()));
   for (std::size_t t = 0; t < terms.size(); ++t) {
     double v = 1.0;
     for (std::size_t j = 0; j < terms[t].powers.size(); ++j) v *= ipow(coded(static_cast<long>(j)), terms[t].powers[j]);
     row(static_cast<long>(t)) = v;
   }
+}
+
+Eigen::RowVectorXd model_row(const std::vector<Term>& terms, const Eigen::VectorXd& coded) {
+  Eigen::RowVectorXd row;
+  model_row_into(terms, coded, row);
   return row;
 }
 
@@ -36,9 +41,14 @@ Eigen::MatrixXd model_matrix(const std::vector<Term>& terms, const Eigen::Matrix
   return m;
 }
 
+void ResponseModel::to_coded_into(const Eigen::VectorXd& actual, Eigen::VectorXd& coded) const {
+  coded.resize(actual.size());
+  for (long j = 0; j < actual.size(); ++j) coded(j) = coding[static_cast<std::size_t>(j)].code(actual(j));
+}
+
 Eigen::VectorXd ResponseModel::to_coded(const Eigen::VectorXd& actual) const {
-  Eigen::VectorXd c(actual.size());
-  for (long j = 0; j < actual.size(); ++j) c(j) = coding[static_cast<std::size_t>(j)].code(actual(j));
+  Eigen::VectorXd c;
+  to_coded_into(actual, c);
   return c;
 }
 

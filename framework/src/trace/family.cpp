@@ -9,8 +9,12 @@
 // adjusted p is the chance that the smallest p of the members not yet rejected is at most its own.
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <numeric>
 #include <random>
+#include <utility>
 
 #include <Eigen/Eigenvalues>
 
@@ -31,6 +35,24 @@ double cosine(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 double family_gauss(std::mt19937_64& rng) {
   auto u = [&] { return (static_cast<double>(rng() >> 11) + 0.5) * 0x1.0p-53; };
   return std::sqrt(-2.0 * std::log(u())) * std::cos(2.0 * M_PI * u());
+}
+
+// The standard normal draws xi of every family of k members (k x draws, one draw per column) from the fixed seed:
+// the correction is a deterministic function of the design. They do not depend on the signatures, so they are
+// drawn once per process and size (a rate test or a campaign traces thousands of data sets of one family size).
+std::shared_ptr<const Eigen::MatrixXd> standard_draws(long k, int draws) {
+  static std::mutex mutex;
+  static std::map<std::pair<long, int>, std::shared_ptr<const Eigen::MatrixXd>> drawn;
+  const std::lock_guard<std::mutex> lock(mutex);
+  auto& d = drawn[{k, draws}];
+  if (!d) {
+    std::mt19937_64 rng(20240611);
+    auto xi = std::make_shared<Eigen::MatrixXd>(k, draws);
+    for (int r = 0; r < draws; ++r)
+      for (long j = 0; j < k; ++j) (*xi)(j, r) = family_gauss(rng);
+    d = std::move(xi);
+  }
+  return d;
 }
 
 }  // namespace
@@ -59,7 +81,7 @@ std::vector<std::vector<std::size_t>> group_aliases(std::vector<CandidateResult>
 }
 
 Family::Family(const std::vector<Eigen::VectorXd>& signatures, const std::vector<std::vector<double>>& named_offsets,
-               int draws) {
+               int draws, Family* two_sided) {
   const long k = static_cast<long>(signatures.size());
   if (k == 0) return;
   Eigen::MatrixXd c(k, k);
@@ -69,25 +91,45 @@ Family::Family(const std::vector<Eigen::VectorXd>& signatures, const std::vector
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(c);
   const Eigen::VectorXd root = eig.eigenvalues().cwiseMax(0.0).cwiseSqrt();
   const Eigen::MatrixXd l = eig.eigenvectors() * root.asDiagonal();
-  std::mt19937_64 rng(20240611);  // fixed: the correction is a deterministic function of the design
+  const std::shared_ptr<const Eigen::MatrixXd> normals = standard_draws(k, draws);
   p_ = Eigen::MatrixXd(draws, k);
-  Eigen::VectorXd xi(k);
+  if (two_sided) two_sided->p_ = Eigen::MatrixXd(draws, k);
+  const std::vector<double> two_sided_member{kNaN};
+  // Per member: its group's members (one two-sided member when no offsets are given), and whether they are all
+  // two-sided (its p is then the two-sided family's).
+  std::vector<const std::vector<double>*> members(static_cast<std::size_t>(k));
+  std::vector<bool> only_two_sided(static_cast<std::size_t>(k));
+  for (long j = 0; j < k; ++j) {
+    const auto& m = named_offsets.empty() ? two_sided_member : named_offsets[static_cast<std::size_t>(j)];
+    members[static_cast<std::size_t>(j)] = &m;
+    only_two_sided[static_cast<std::size_t>(j)] =
+        !m.empty() && std::none_of(m.begin(), m.end(), [](double delta) { return std::isfinite(delta); });
+  }
+  // A group's p is its smallest member p. Two-sided members: p = P(|Z| >= |z|). A named transform at delta
+  // standard errors from the off value: in the quadratic approximation of its profile its statistic is
+  // 2 delta z - delta^2 (chi2(1) p), positive only when the score points towards the name; taken for either
+  // sign of z (conservative: the sign convention of a transform's score is not needed). A name far from
+  // where noise can move the strength costs the family almost nothing.
+  auto member_p = [](double z, const std::vector<double>& group) {
+    double p = 1.0;
+    for (double delta : group) {
+      const double t = std::isfinite(delta) ? 2.0 * std::abs(delta * z) - delta * delta : z * z;
+      p = std::min(p, t > 0 ? std::erfc(std::sqrt(0.5 * t)) : 1.0);
+    }
+    return p;
+  };
+  Eigen::VectorXd xi(k), z(k);
   for (int r = 0; r < draws; ++r) {
-    for (long j = 0; j < k; ++j) xi(j) = family_gauss(rng);
-    const Eigen::VectorXd z = l * xi;
+    xi = normals->col(r);
+    z.noalias() = l * xi;
     for (long j = 0; j < k; ++j) {
-      // A group's p is its smallest member p. Two-sided members: p = P(|Z| >= |z|). A named transform at delta
-      // standard errors from the off value: in the quadratic approximation of its profile its statistic is
-      // 2 delta z - delta^2 (chi2(1) p), positive only when the score points towards the name; taken for either
-      // sign of z (conservative: the sign convention of a transform's score is not needed). A name far from
-      // where noise can move the strength costs the family almost nothing.
-      double p = 1.0;
-      const auto& members = named_offsets.empty() ? std::vector<double>{kNaN} : named_offsets[static_cast<std::size_t>(j)];
-      for (double delta : members) {
-        const double t = std::isfinite(delta) ? 2.0 * std::abs(delta * z(j)) - delta * delta : z(j) * z(j);
-        p = std::min(p, t > 0 ? std::erfc(std::sqrt(0.5 * t)) : 1.0);
+      const auto ju = static_cast<std::size_t>(j);
+      if (two_sided) {
+        two_sided->p_(r, j) = member_p(z(j), two_sided_member);
+        p_(r, j) = only_two_sided[ju] ? two_sided->p_(r, j) : member_p(z(j), *members[ju]);
+      } else {
+        p_(r, j) = member_p(z(j), *members[ju]);
       }
-      p_(r, j) = p;
     }
   }
 }

@@ -24,11 +24,14 @@ std::vector<std::vector<std::size_t>> group_aliases(std::vector<CandidateResult>
 // The null distribution of the members' p values (one signature per alias group), simulated with a fixed seed.
 // named_offsets[g]: per member of group g, a named transform's distance from its off value in standard errors
 // along its signature (its statistic is one-sided), NaN for a two-sided member; empty: all two-sided.
+// The scores are z = L xi (L L' the members' cosines, xi standard normal draws from a fixed seed, drawn once per
+// process and family size). `two_sided`, when given, is set to the family of the same draws with every member
+// two-sided (named_offsets empty): both from one pass over the draws.
 class Family {
  public:
   Family() = default;
   Family(const std::vector<Eigen::VectorXd>& signatures, const std::vector<std::vector<double>>& named_offsets,
-         int draws = 20000);
+         int draws = 20000, Family* two_sided = nullptr);
   int size() const { return static_cast<int>(p_.cols()); }
   // p adjusted against the whole family: P(min over all members p <= p) (the first step of the step-down).
   double first_step(double p) const;

@@ -243,7 +243,8 @@ TraceResult run_trace(const TraceData& data, const SurrogateModel& m, const std:
     named_offsets.push_back(offsets);
   }
   // Confirming p values: a named transform's is for its named value; score p values are all two-sided.
-  const Family family(representatives, named_offsets), score_family(representatives, {});
+  Family score_family;  // all two-sided: for the score p values
+  const Family family(representatives, named_offsets, 20000, &score_family);
   for (const auto& g : groups) {
     std::vector<std::string> names;
     for (std::size_t i : g) names.push_back(R.candidates[i].candidate.name);

@@ -63,10 +63,23 @@ Eigen::VectorXd predict_variant(const VariantFit& f, const Transform& t, const E
 }
 
 namespace {
+// fit_variant()'s log-likelihood of the variant (x, transform kind at strength s, no offset), -inf where it is
+// not defined; the same numbers without copying x, back-transforming the predictions or inverting X'X, which a
+// profile (hundreds of strengths per candidate) does not use.
 double loglik_at(const Eigen::MatrixXd& x, const Eigen::VectorXd& y, TransformKind kind, double s,
                  const std::vector<int>& rows) {
-  const VariantFit f = fit_variant(Variant{x, Transform{kind, s}, {}}, y, rows);
-  return f.valid && std::isfinite(f.loglik) ? f.loglik : -std::numeric_limits<double>::infinity();
+  const Transform t{kind, s};
+  const Eigen::VectorXd z = t.forward(y);
+  bool valid = true;
+  double jac = 0;
+  for (int r : rows) {
+    if (!std::isfinite(z(r))) valid = false;
+    jac += t.log_derivative(y(r));
+  }
+  if (!valid) return -std::numeric_limits<double>::infinity();
+  const LinearFit lin = fit_linear_rows(x, z, rows, 1e-9, false);
+  const double loglik = gaussian_loglik(lin.sse, static_cast<int>(rows.size()), jac);
+  return std::isfinite(loglik) ? loglik : -std::numeric_limits<double>::infinity();
 }
 
 // Golden-section maximisation on [a, b] (the profile is smooth and, after the grid search, unimodal there).

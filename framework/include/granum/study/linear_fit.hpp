@@ -25,9 +25,10 @@ struct LinearFit {
 // to the earlier kept columns is below `tolerance` times its norm), so the declared model's columns go first.
 LinearFit fit_linear(const Eigen::MatrixXd& x, const Eigen::VectorXd& z, double tolerance = 1e-9);
 
-// Same over the rows listed in `rows`.
+// Same over the rows listed in `rows`. covariance = false leaves xtx_inverse zero (and std_error meaningless):
+// for callers that need only beta and sse (a profile likelihood), which are the same numbers either way.
 LinearFit fit_linear_rows(const Eigen::MatrixXd& x, const Eigen::VectorXd& z, const std::vector<int>& rows,
-                          double tolerance = 1e-9);
+                          double tolerance = 1e-9, bool covariance = true);
 
 // Diagonal of the hat matrix X (X'X)^-1 X' of a fit over all rows of x.
 Eigen::VectorXd leverages(const Eigen::MatrixXd& x, const LinearFit& fit);

@@ -67,6 +67,8 @@ HdrGrid hdr_grid(const CalibrationProblem& problem, const Eigen::MatrixXd& sampl
 
 // Equal-tailed quantile of a column (linear interpolation between order statistics).
 double sample_quantile(std::vector<double> v, double q);
+// The same of a column sorted in ascending order already (several quantiles of one column: sort it once).
+double sorted_quantile(const std::vector<double>& sorted, double q);
 
 // The solution set of one measured condition over two parameters (others held at `base`): the iso-line
 // f(theta) = measured mean and, at each point, the width of the band |ybar - f| <= z * scale(theta) measured

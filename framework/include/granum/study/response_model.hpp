@@ -21,6 +21,8 @@ struct ResponseModel {
 
   int k() const { return static_cast<int>(factors.size()); }
   Eigen::VectorXd to_coded(const Eigen::VectorXd& actual) const;
+  // The same into `coded` (resized; no allocation when it has the size already): for loops that evaluate often.
+  void to_coded_into(const Eigen::VectorXd& actual, Eigen::VectorXd& coded) const;
   Eigen::VectorXd to_actual(const Eigen::VectorXd& coded) const;
   double predict_coded(const Eigen::VectorXd& coded) const;
   double predict(const Eigen::VectorXd& actual) const { return predict_coded(to_coded(actual)); }
@@ -33,6 +35,8 @@ struct ResponseModel {
 
 // Row of the model matrix for one point in coded units: the value of every term.
 Eigen::RowVectorXd model_row(const std::vector<Term>& terms, const Eigen::VectorXd& coded);
+// The same into `row` (resized; no allocation when it has the size already).
+void model_row_into(const std::vector<Term>& terms, const Eigen::VectorXd& coded, Eigen::RowVectorXd& row);
 // Model matrix (n × terms) of coded points (n × k).
 Eigen::MatrixXd model_matrix(const std::vector<Term>& terms, const Eigen::MatrixXd& coded);
 
