@@ -3,8 +3,9 @@
 # point (or the pour) interrupted after a checkpoint continues from its newest checkpoint (bit for bit).
 #   run_all.sh GRANUM RUNS_DIR [threads]
 # Pours the tilted (45 deg) steel drum once (RUNS_DIR/full_t_steel/bed.gck), then runs Table 8 points (D, E on the
-# tilted drum, A, B at the calibrated 0.15, 0.36: the centre and the four factorial corners) and Table 7 corners (A, B on the vertical drum, from
-# RUNS_DIR/full_v_steel/bed.gck, poured as README.md says). Each point's log is RUNS_DIR/<name>.out.
+# tilted drum, A, B at the calibrated 0.15, 0.36: the centre, the four factorial corners, then the four axial points)
+# and Table 7 points (A, B on the vertical drum, from RUNS_DIR/full_v_steel/bed.gck, poured as README.md says: the
+# four factorial corners, then the four axial points). Each point's log is RUNS_DIR/<name>.out.
 set -uo pipefail
 granum=$1; runs=$2; threads=${3:-1}
 here=$(cd "$(dirname "$0")" && pwd)
@@ -51,3 +52,12 @@ point45 t8_D015_E045 0.15 0.45
 point45 t8_D045_E045 0.45 0.45
 point90 t7_A045_B015 0.45 0.15
 point90 t7_A015_B045 0.15 0.45
+# the axial points of both designs (each factor at 0.00 and 0.60, the other at 0.30)
+point90 t7_A000_B030 0.00 0.30
+point90 t7_A060_B030 0.60 0.30
+point90 t7_A030_B000 0.30 0.00
+point90 t7_A030_B060 0.30 0.60
+point45 t8_D000_E030 0.00 0.30
+point45 t8_D060_E030 0.60 0.30
+point45 t8_D030_E000 0.30 0.00
+point45 t8_D030_E060 0.30 0.60
