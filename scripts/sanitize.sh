@@ -6,7 +6,7 @@
 #
 # By default the WHOLE suite is built and run (framework, plugins, every unit and integration test, the kill -9
 # checkpoint and campaign tests), except the out-of-tree install test (label "install": it re-installs the tree
-# and rebuilds a plugin, which proves packaging, not memory safety). About 12 minutes on 2 cores (docs/performance.md).
+# and rebuilds a plugin, which proves packaging, not memory safety). About 9 minutes on 2 cores (docs/performance.md).
 #
 #   scripts/sanitize.sh                        build + run the suite
 #   GRANUM_ASAN_JOBS=2 scripts/sanitize.sh     build jobs (default: nproc)
