@@ -7,6 +7,7 @@
 #include "granum/integrators/euler_integrator.hpp"
 #include "granum/integrators/velocity_verlet_integrator.hpp"
 #include "granum/kernels/rigid_rotation.hpp"
+#include "granum/engine/composite_contact_model.hpp"
 #include "granum/engine/simulation.hpp"
 #include "granum/walls/drum_wall.hpp"
 #include "granum/walls/plane_wall.hpp"
@@ -75,6 +76,33 @@ inline void set_pair(InteractionTable& t, Index a, Index b, Real e, Real mu, Rea
   t.set(a, b, "restitution", e);
   t.set(a, b, "static_friction", mu);
   t.set(a, b, "rolling_friction", mur);
+}
+
+// A sphere of radius r (material "p": G, nu, rho) below a ceiling of its own material (the plane z = 0, normal -z),
+// at rest with its centre at z = -(r - overlap), under gravity -z; the contact: normal/hertz + the cohesion law +
+// tangential/mindlin_no_slip (restitution e, friction 0.3, the pair's cohesion parameter `key` = value); velocity
+// Verlet at 0.1 of the Rayleigh time. The cohesion tests hang it from the ceiling.
+template <class CohesionLaw>
+std::unique_ptr<Simulation> sphere_below_ceiling(Real r, Real G, Real nu, Real rho, Real e, const std::string& key,
+                                                 Real value, Real overlap) {
+  SimulationSetup s;
+  s.integrator = verlet();
+  const Index mp = s.materials.add(material("p", G, nu, rho));
+  s.interactions = InteractionTable(1);
+  set_pair(s.interactions, 0, 0, e, 0.3);
+  s.interactions.set(0, 0, key, value);
+  s.shapes = {sphere_class(r, mp)};
+  auto c = std::make_unique<CompositeContactModel>();
+  c->add(model(kernels::HertzNormal{}));
+  c->add(model(CohesionLaw{}));
+  c->add(model(kernels::MindlinNoSlip{}));
+  s.contact = own<ContactModel>(std::move(c));
+  s.gravity = Vec3(0, 0, -9.81);
+  s.dt_rayleigh_fraction = 0.1;
+  s.walls.push_back(plane(Vec3::Zero(), -Vec3::UnitZ(), mp));
+  auto sim = std::make_unique<Simulation>(std::move(s));
+  sim->add_body(0, Vec3(0, 0, -(r - overlap)), Quat::Identity(), Vec3::Zero());
+  return sim;
 }
 
 }  // namespace granum::test

@@ -73,23 +73,7 @@ struct Hanging {
     e_star = E / (2 * (1 - nu * nu));
     k_c = std::cbrt(3 * ratio * weight * e_star * e_star / (2 * kPi * kPi * kPi * R * R));
     delta_star = std::pow(kPi * k_c * std::sqrt(R) / e_star, 2);
-    SimulationSetup s;
-    s.integrator = verlet();
-    const Index mp = s.materials.add(material("p", G, nu, rho));
-    s.interactions = InteractionTable(1);
-    set_pair(s.interactions, 0, 0, e, 0.3);
-    s.interactions.set(0, 0, "cohesion_energy_density", k_c);
-    s.shapes = {sphere_class(R, mp)};
-    auto c = std::make_unique<CompositeContactModel>();
-    c->add(model(kernels::HertzNormal{}));
-    c->add(model(kernels::CohesionSjkr{}));
-    c->add(model(kernels::MindlinNoSlip{}));
-    s.contact = own<ContactModel>(std::move(c));
-    s.gravity = Vec3(0, 0, -9.81);
-    s.dt_rayleigh_fraction = 0.1;
-    s.walls.push_back(plane(Vec3::Zero(), -Vec3::UnitZ(), mp));
-    sim = std::make_unique<Simulation>(std::move(s));
-    sim->add_body(0, Vec3(0, 0, -(R - delta_star)), Quat::Identity(), Vec3::Zero());
+    sim = sphere_below_ceiling<kernels::CohesionSjkr>(R, G, nu, rho, e, "cohesion_energy_density", k_c, delta_star);
   }
   Real overlap() const { return R + sim->state().bodies.x[0].z(); }
   // Net upward force at an overlap: the exact SJKR attraction minus the Hertz push minus the weight.

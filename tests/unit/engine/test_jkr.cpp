@@ -130,23 +130,7 @@ struct JkrHanging {
     weight = m * 9.81;
     e_star = 2 * G * (1 + nu) / (2 * (1 - nu * nu));
     w = ratio * weight / (1.5 * kPi * R);
-    SimulationSetup s;
-    s.integrator = verlet();
-    const Index mp = s.materials.add(material("p", G, nu, rho));
-    s.interactions = InteractionTable(1);
-    set_pair(s.interactions, 0, 0, e, 0.3);
-    s.interactions.set(0, 0, "work_of_adhesion", w);
-    s.shapes = {sphere_class(R, mp)};
-    auto c = std::make_unique<CompositeContactModel>();
-    c->add(model(kernels::HertzNormal{}));
-    c->add(model(kernels::CohesionJkr{}));
-    c->add(model(kernels::MindlinNoSlip{}));
-    s.contact = own<ContactModel>(std::move(c));
-    s.gravity = Vec3(0, 0, -9.81);
-    s.dt_rayleigh_fraction = 0.1;
-    s.walls.push_back(plane(Vec3::Zero(), -Vec3::UnitZ(), mp));
-    sim = std::make_unique<Simulation>(std::move(s));
-    sim->add_body(0, Vec3(0, 0, -(R - 1e-12)), Quat::Identity(), Vec3::Zero());
+    sim = sphere_below_ceiling<kernels::CohesionJkr>(R, G, nu, rho, e, "work_of_adhesion", w, 1e-12);
   }
   Real overlap() const { return R + sim->state().bodies.x[0].z(); }
 };
