@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The fidelity ladder: the AOR of one drum profile at several wheat shear moduli and drum conditions, over seeds,
 with a 95 % t-interval per row and the wall time each run cost. Appends to ladder.csv (a row per run) and rewrites
-ladder.md (a row per profile x G x condition).
+ladder.md (a row per profile x G x condition; a seed run more than once counts once, with its latest run).
 
   ladder.py GRANUM [--profile demo|full] [--G 1e5,1e6,1.13e7] [--conditions v,t02,t06] [--seeds 1,2,3]
             [--threads 1] [--runs DIR] [--set key=value]...
@@ -56,9 +56,14 @@ with open(csv_path, "a", newline="") as f:
 # The summary: mean and 95 % t-interval over seeds per profile, G and condition.
 T975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306, 9: 2.262}
 rows = list(csv.DictReader(open(csv_path)))
-groups = {}
+# One row per seed: a seed run again (a later commit, the same point) replaces its earlier row in the summary, so a
+# repeated run is never counted as another independent seed (ladder.csv keeps every run).
+latest = {}
 for r in rows:
     if r["aor_deg"] in ("", "nan"): continue
+    latest[(r["profile"], float(r["G"]), r["condition"], r["sets"], r["seed"])] = r
+groups = {}
+for r in latest.values():
     groups.setdefault((r["profile"], r["G"], r["condition"], r["sets"]), []).append(r)
 lines = ["| profile | G (Pa) | condition | seeds | AOR mean (°) | 95 % interval (°) | wall per run (s, threads) |",
          "|---|---|---|---|---|---|---|"]
