@@ -16,7 +16,8 @@
                                // 7: Observer::run_need (duration = "auto"), SimView::pouring
                                // 8: InsertionTarget::set_spin, SimView::contacts (ContactRecord in sim_view.hpp),
                                //    io::CsvTable in the SDK
-                               // 9: ContactModel::reach, ContactBatch::beyond_touch, Wall::contact_reach
+                               // 9: ContactModel::reach, ContactBatch::beyond_touch, Wall::contact_reach;
+                               //    ContactModelInfo::cohesive removed (reach() says it)
 
 #define GRANUM_ABI_STR2(x) #x
 #define GRANUM_ABI_STR(x) GRANUM_ABI_STR2(x)

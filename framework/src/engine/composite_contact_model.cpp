@@ -56,7 +56,6 @@ ContactModelInfo CompositeContactModel::info() const {
     kernels::merge_schema(i.material_params, si.material_params);
     kernels::merge_schema(i.pair_params, si.pair_params);
     i.history_doubles += si.history_doubles;
-    i.cohesive = i.cohesive || si.cohesive;
   }
   return i;
 }

@@ -280,26 +280,27 @@ Simulation::Simulation(SimulationSetup setup) : p_(std::make_unique<Impl>()) {
   if (!std::isfinite(rmin)) rmin = 1e-3;
   if (s.reorder_every < 0) throw ConfigError(SourceLocation{}, "reorder_every", "must be >= 0 (0 = never)");
   m.skin = s.skin > 0 ? s.skin : 0.4 * rmin;
-  m.ins_cell = 2.0 * std::max(m.r_max, rmin);
   const ContactModelInfo info = s.contact->info();
   m.H = info.history_doubles;
   m.overwrite_outputs = info.overwrites_outputs;
   s.contact->prepare(s.materials, s.interactions);
-  m.reach = s.contact->reach(std::max(m.r_max, rmin));
+  const Real r_large = std::max(m.r_max, rmin);
+  m.ins_cell = 2.0 * r_large;
+  m.reach = s.contact->reach(r_large);
   if (!(m.reach >= 0) || !std::isfinite(m.reach))
     throw ConfigError(SourceLocation{}, "contact",
                       fmt::format("the contact model's reach beyond touching is {} m; it must be finite and >= 0", m.reach));
-  if (m.reach > 2.0 * std::max(m.r_max, rmin))
+  if (m.reach > 2.0 * r_large)
     throw ConfigError(SourceLocation{}, "contact",
                       fmt::format("the contact model acts across gaps up to {:.4g} m, more than the diameter of the "
                                   "largest sphere ({:.4g} m): check the cohesion parameters (a liquid bridge's "
                                   "volume, a JKR surface energy)",
-                                  m.reach, 2.0 * std::max(m.r_max, rmin)));
-  m.cell = s.cell_size > 0 ? s.cell_size : 2.0 * std::max(m.r_max, rmin) + m.skin + m.reach;
+                                  m.reach, 2.0 * r_large));
+  m.cell = s.cell_size > 0 ? s.cell_size : 2.0 * r_large + m.skin + m.reach;
   if (s.log && m.reach > 0)
     s.log->info("contacts beyond touching: the contact model acts across gaps up to {:.4g} m ({:.3g} of the largest "
                 "sphere's radius); the neighbour search and the walls reach that far",
-                m.reach, m.reach / std::max(m.r_max, rmin));
+                m.reach, m.reach / r_large);
   s.wall_names.resize(s.walls.size());
   for (std::size_t w = 0; w < s.walls.size(); ++w) {
     if (!s.walls[w]) throw ConfigError(SourceLocation{}, "walls", "empty wall");

@@ -176,7 +176,6 @@ struct ContactModelInfo {
   ParamSchema material_params;  // keys each [materials.*] table must provide (beyond the core's G, nu, rho)
   ParamSchema pair_params;      // keys of [interactions."a-b"]
   int history_doubles = 0;      // per-contact state this model keeps
-  bool cohesive = false;        // may act beyond touching (its reach() may be positive)
   // compute() honours ContactBatch::overwrite (sets every field of out[] then): the core skips clearing the
   // outputs, a store of 48 doubles per 4 contacts that the model would read back at once (< 1 % of a step).
   bool overwrites_outputs = false;

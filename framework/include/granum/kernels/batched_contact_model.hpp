@@ -117,7 +117,6 @@ class BatchedContactModel final : public ContactModel {
     i.slot = Law::kSlot;
     i.pair_params = Law::pair_params();
     i.history_doubles = Law::kHistory;
-    i.cohesive = ReachLaw<Law>;
     i.overwrites_outputs = Law::kSlot == ContactSlot::full;  // a full law starts from zero outputs (below)
     return i;
   }
@@ -154,15 +153,7 @@ class BatchedContactModel final : public ContactModel {
       compute_lanes(batch, table, h, stride, ctx);
       return;
     }
-    for (std::size_t k = 0; k < n; ++k) {
-      // Local copies: the laws' stores into o cannot alias c, so c's fields stay in registers across the composed
-      // laws (through the arrays, every store to the output forced the next law to reload the input and recompute
-      // what depends on it, e.g. sqrt(R* delta) in both the normal and the tangential law).
-      const ContactIn c = batch.input(k);
-      ContactOut o = batch.overwrite ? ContactOut{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), 0, 0, 0} : batch.output(k);
-      law_.eval(c, o, h ? h + k * stride : nullptr, table[c.pair], ctx);
-      batch.set_output(k, o);
-    }
+    for (std::size_t k = 0; k < n; ++k) eval_contact(batch, k, batch.input(k), table, h, stride, ctx);
   }
 
   const Law& law() const { return law_; }
@@ -170,6 +161,17 @@ class BatchedContactModel final : public ContactModel {
   const typename Law::Pair& pair(Index a, Index b) const { return table_[static_cast<std::size_t>(a * n_ + b)]; }
 
  private:
+  // Contact k alone. Local copies: the laws' stores into o cannot alias c, so c's fields stay in registers across
+  // the composed laws (through the arrays, every store to the output forced the next law to reload the input and
+  // recompute what depends on it, e.g. sqrt(R* delta) in both the normal and the tangential law).
+  GRANUM_KERNEL_INLINE void eval_contact(ContactBatch& batch, std::size_t k, const ContactIn& c,
+                                         const typename Law::Pair* table, Real* h, std::size_t stride,
+                                         const StepContext& ctx) const {
+    ContactOut o = batch.overwrite ? ContactOut{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), 0, 0, 0} : batch.output(k);
+    law_.eval(c, o, h ? h + k * stride : nullptr, table[c.pair], ctx);
+    batch.set_output(k, o);
+  }
+
   // Block by block. The last block's lanes past the batch's count are computed on their leftover inputs (with the
   // material pair and history of the batch's last contact, so every read stays in bounds) and never read.
   [[gnu::flatten]] void compute_lanes(ContactBatch& batch, const typename Law::Pair* table, Real* h,
@@ -225,9 +227,7 @@ class BatchedContactModel final : public ContactModel {
           if (batch.overwrite) batch.set_output(k, ContactOut{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), 0, 0, 0});
           continue;
         }
-        ContactOut o = batch.overwrite ? ContactOut{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), 0, 0, 0} : batch.output(k);
-        law_.eval(c, o, h ? h + k * stride : nullptr, table[c.pair], ctx);
-        batch.set_output(k, o);
+        eval_contact(batch, k, c, table, h, stride, ctx);
       }
     }
   }
