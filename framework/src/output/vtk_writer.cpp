@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "granum/core/atomic_file.hpp"
-#include "granum/output/xml.hpp"
+#include "granum/io/xml.hpp"
 
 namespace granum {
 namespace {

@@ -9,7 +9,7 @@
 
 #include "granum/study/distributions.hpp"
 #include "granum/study/iso_line.hpp"
-#include "granum/study/svg.hpp"
+#include "granum/study/plot_frame.hpp"
 
 namespace granum::study {
 

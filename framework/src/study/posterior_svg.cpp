@@ -8,7 +8,7 @@
 #include "granum/study/iso_line.hpp"
 #include "granum/study/plots.hpp"
 #include "granum/study/posterior_report.hpp"
-#include "granum/study/svg.hpp"
+#include "granum/study/plot_frame.hpp"
 
 namespace granum::study {
 

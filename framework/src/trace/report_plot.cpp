@@ -4,7 +4,7 @@
 
 #include <fmt/format.h>
 
-#include "granum/study/svg.hpp"
+#include "granum/study/plot_frame.hpp"
 #include "granum/trace/trace_report.hpp"
 
 namespace granum::trace {

@@ -7,11 +7,22 @@
 #include <Eigen/Dense>
 
 #include "granum/study/distributions.hpp"
+#include "granum/study/linear_fit.hpp"
 #include "trace/sim_internal.hpp"
 
 namespace granum::trace::sim {
 
 namespace {
+
+// A column whose part orthogonal to the earlier ones is below this share of its norm is aliased: the design
+// cannot estimate it (the study module's rank rule, shared by every least-squares fit of the trace).
+constexpr double kAliasTolerance = 1e-9;
+
+std::vector<int> all_rows(Eigen::Index n) {
+  std::vector<int> rows(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) rows[static_cast<std::size_t>(i)] = static_cast<int>(i);
+  return rows;
+}
 
 // Satterthwaite: degrees of freedom of s2e / n + s2m / R from those of its two estimates.
 double satterthwaite(const Problem& p) {
@@ -63,8 +74,8 @@ Eigen::VectorXd project_out(const Eigen::VectorXd& a, const Eigen::MatrixXd& J, 
   if (J.cols() == 0) return a;
   const Eigen::VectorXd sw = w.array().sqrt();
   const Eigen::MatrixXd A = sw.asDiagonal() * J;
-  const Eigen::VectorXd coef = A.colPivHouseholderQr().solve(sw.asDiagonal() * a);
-  return a - J * coef;
+  // The projection on the columns' span: an aliased column adds nothing to it, so its coefficient stays 0.
+  return a - J * study::fit_linear_rows(A, sw.asDiagonal() * a, all_rows(A.rows()), 1e-9, false).beta;
 }
 
 Fit fit(const Problem& p, const Columns& X, const std::vector<bool>& use) {
@@ -91,9 +102,8 @@ Fit fit(const Problem& p, const Columns& X, const std::vector<bool>& use) {
   f.at_bound.assign(static_cast<std::size_t>(q), false);
   f.cov = Eigen::MatrixXd::Zero(q, q);
   if (q > 0) {
-    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(A);
-    qr.setThreshold(1e-10);
-    if (qr.rank() < q) return f;
+    const std::vector<int> every = all_rows(m);
+    if (study::fit_linear_rows(A, b, every, kAliasTolerance, false).rank < q) return f;
     // Bounded least squares by an active set: a coefficient that leaves its range is fixed at the bound it
     // crossed (the worst first) and the others refitted, so the calibration stays where the parameters are
     // physical and where the finite differences were taken.
@@ -106,20 +116,21 @@ Fit fit(const Problem& p, const Columns& X, const std::vector<bool>& use) {
       }
       Eigen::MatrixXd Af(m, static_cast<Eigen::Index>(free.size()));
       for (std::size_t i = 0; i < free.size(); ++i) Af.col(static_cast<Eigen::Index>(i)) = A.col(free[i]);
-      const Eigen::VectorXd bf = free.empty() ? Eigen::VectorXd() : Eigen::VectorXd(Af.colPivHouseholderQr().solve(rhs));
+      // The free columns are a subset of full-rank columns: none is aliased, so the solver's covariance is
+      // (Af' Af)^-1 over all of them.
+      const study::LinearFit lf = study::fit_linear_rows(Af, rhs, every, kAliasTolerance);
       double worst = 0;
       Eigen::Index wk = -1;
       for (std::size_t i = 0; i < free.size(); ++i) {
         const Eigen::Index k = free[i];
-        beta(k) = bf(static_cast<Eigen::Index>(i));
+        beta(k) = lf.beta(static_cast<Eigen::Index>(i));
         const double over = std::max(beta(k) - X.hi(k), X.lo(k) - beta(k)) / (X.hi(k) - X.lo(k) + 1e-300);
         if (over > worst) worst = over, wk = k;
       }
       if (wk < 0) {
-        const Eigen::MatrixXd cf = free.empty() ? Eigen::MatrixXd() : Eigen::MatrixXd((Af.transpose() * Af).inverse());
         for (std::size_t i = 0; i < free.size(); ++i)
           for (std::size_t j = 0; j < free.size(); ++j)
-            f.cov(free[i], free[j]) = cf(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+            f.cov(free[i], free[j]) = lf.xtx_inverse(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
         break;
       }
       beta(wk) = std::min(X.hi(wk), std::max(X.lo(wk), beta(wk)));

@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 
 #include "granum/io/json_file.hpp"
-#include "granum/study/svg.hpp"
+#include "granum/study/plot_frame.hpp"
 #include "granum/trace/simulation_trace.hpp"
 
 namespace granum::trace {

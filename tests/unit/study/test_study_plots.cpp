@@ -13,9 +13,9 @@
 
 #include "granum/study/model_terms.hpp"
 #include "granum/study/oneway_anova.hpp"
+#include "granum/study/plot_frame.hpp"
 #include "granum/study/plots.hpp"
 #include "granum/study/response_surface.hpp"
-#include "granum/study/svg.hpp"
 
 using namespace granum::study;
 

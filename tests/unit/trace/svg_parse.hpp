@@ -1,5 +1,5 @@
 #pragma once
-// Reading back the SVG text the trace writes (granum/study/svg.hpp): the elements of one <g class="..."> group
+// Reading back the SVG text the trace writes (granum/study/plot_frame.hpp): the elements of one <g class="..."> group
 // with their attributes, and the data <-> pixel maps of a plot recovered from its tick labels, so a test can
 // check what a picture shows in data units without trusting the writer's own coordinates.
 #include <map>

@@ -1,6 +1,7 @@
 #pragma once
 // The trace's least squares is the study module's matrix solver (granum/study/linear_fit.hpp): the same code fits
-// the trace's variants and the mixed model of sub-samples within runs.
+// the surrogate trace's variants, the mixed model of sub-samples within runs and the simulation-backed trace's
+// bounded linearised model (sim_linear.cpp: an active set over this solver).
 #include "granum/study/linear_fit.hpp"
 
 namespace granum::trace {

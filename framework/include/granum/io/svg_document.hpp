@@ -1,15 +1,28 @@
 #pragma once
-// A tiny self-contained SVG writer (no dependencies) and the study plots built on it.
+// The one SVG writer of Granum: the drum pictures of the AOR observer, the study's contour and bar plots and the
+// trace's report plots all write through it, so every picture escapes its text the same way (xml_escape) and
+// starts with the same header and white background.
+#include <initializer_list>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
 
-namespace granum::study {
+namespace granum {
+
+// One attribute of an element: its name and its value as it should read (escaped when written).
+struct SvgAttribute {
+  std::string_view name;
+  std::string value;
+};
 
 class SvgDocument {
 public:
   SvgDocument(double width, double height);
+  // Any element with the given attributes, and its text content when not empty (both escaped): for pictures that
+  // tag their elements (class, data-*) so that tools and tests can find them.
+  void element(std::string_view tag, std::initializer_list<SvgAttribute> attributes, std::string_view text = {});
   void rect(double x, double y, double w, double h, const std::string& fill, const std::string& stroke = "none");
   void line(double x1, double y1, double x2, double y2, const std::string& stroke, double width = 1.0,
             const std::string& dash = "");
@@ -24,7 +37,10 @@ public:
   // <g class="..."> ... </g>: names a part of the picture (colour bar, axis, marker) for readers and tests;
   // attributes (raw SVG, e.g. shape-rendering="crispEdges") apply to everything in the group.
   void begin_group(const std::string& cls, const std::string& attributes = "");
+  // The same with attributes given one by one (escaped), like element().
+  void begin_group(std::initializer_list<SvgAttribute> attributes);
   void end_group();
+  // The whole document: XML header, <svg> with the size, a white background, the body.
   std::string str() const;
 
 private:
@@ -32,21 +48,4 @@ private:
   std::string body_;
 };
 
-// XML-escapes &, <, >, " in text content.
-std::string svg_escape(const std::string& s);
-
-// Linear map from data coordinates to a plot rectangle with axes, ticks and labels.
-struct PlotFrame {
-  double x0, x1, y0, y1;                 // data ranges
-  double left = 70, top = 40, width = 480, height = 400;
-  double px(double x) const { return left + (x - x0) / (x1 - x0) * width; }
-  double py(double y) const { return top + height - (y - y0) / (y1 - y0) * height; }
-  void draw_axes(SvgDocument& doc, const std::string& xlabel, const std::string& ylabel, const std::string& title) const;
-};
-
-// "Nice" tick values inside [lo, hi] (about n of them).
-std::vector<double> nice_ticks(double lo, double hi, int n = 6);
-// Nice ticks from one at or below lo to one at or above hi: an axis ending on them shows every value of [lo, hi].
-std::vector<double> covering_ticks(double lo, double hi, int n = 6);
-
-}  // namespace granum::study
+}  // namespace granum

@@ -1,5 +1,5 @@
 // XML escaping for attribute values and text.
-#include "granum/output/xml.hpp"
+#include "granum/io/xml.hpp"
 
 namespace granum {
 
