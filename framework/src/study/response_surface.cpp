@@ -14,6 +14,7 @@
 
 #include "granum/core/types.hpp"
 #include "granum/study/distributions.hpp"
+#include "granum/study/linear_fit.hpp"
 
 namespace granum::study {
 
@@ -26,10 +27,9 @@ Eigen::MatrixXd select_columns(const Eigen::MatrixXd& m, const std::vector<int>&
 }
 
 double residual_ss(const Eigen::MatrixXd& x, const Eigen::VectorXd& y) {
-  if (x.cols() == 0) return y.squaredNorm();
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(x);
-  const Eigen::VectorXd b = qr.solve(y);
-  return (y - x * b).squaredNorm();
+  std::vector<int> rows(static_cast<std::size_t>(x.rows()));
+  for (long i = 0; i < x.rows(); ++i) rows[static_cast<std::size_t>(i)] = static_cast<int>(i);
+  return fit_linear_rows(x, y, rows, 1e-9, false).sse;
 }
 }  // namespace
 
@@ -97,18 +97,12 @@ ResponseSurfaceFit fit_response_surface(const Eigen::MatrixXd& x_actual, const E
   const Eigen::MatrixXd full = model_matrix(terms, coded);
 
   // Aliasing in model order (as Design-Expert): a term whose column is (numerically) a combination of the
-  // columns already kept is aliased and dropped; this also catches more terms than runs.
+  // columns already kept is aliased and dropped; this also catches more terms than runs. The solver is the one
+  // every least-squares fit of the study and the trace uses (linear_fit.hpp).
+  const LinearFit ls = fit_linear(full, y, options.alias_tolerance);
   std::vector<int> kept;
   for (long t = 0; t < full.cols(); ++t) {
-    const Eigen::VectorXd col = full.col(t);
-    const double norm = col.norm();
-    double resid = norm;
-    if (!kept.empty() && norm > 0) {
-      const Eigen::MatrixXd xk = select_columns(full, kept);
-      Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(xk);
-      resid = (col - xk * qr.solve(col)).norm();
-    }
-    if (norm == 0.0 || resid <= options.alias_tolerance * std::max(norm, std::sqrt(static_cast<double>(n)))) {
+    if (ls.aliased[static_cast<std::size_t>(t)]) {
       model.aliased[t] = true;
       fit.aliased_terms.push_back(term_name(terms[t], factors));
     } else {
@@ -124,16 +118,11 @@ ResponseSurfaceFit fit_response_surface(const Eigen::MatrixXd& x_actual, const E
   const Eigen::MatrixXd X = select_columns(full, kept);
   const long p = X.cols();
   fit.rank = static_cast<int>(p);
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(X);
-  const Eigen::VectorXd beta = qr.solve(y);
-  for (long c = 0; c < p; ++c) model.coefficients(kept[c]) = beta(c);
-  fit.fitted = X * beta;
+  model.coefficients = ls.beta;
+  fit.fitted = full * ls.beta;
   const Eigen::VectorXd e = y - fit.fitted;
-
-  // Hat matrix diagonal from the thin Q factor: h_ii = |Q_i|^2.
-  const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(n, p);
-  const Eigen::VectorXd h = Q.rowwise().squaredNorm();
-  fit.xtx_inv = (X.transpose() * X).ldlt().solve(Eigen::MatrixXd::Identity(p, p));
+  const Eigen::VectorXd h = leverages(full, ls);
+  fit.xtx_inv = select_columns(select_columns(ls.xtx_inverse, kept).transpose(), kept);
   const Eigen::MatrixXd& xtx_inv = fit.xtx_inv;
 
   // Sums of squares.
@@ -239,7 +228,7 @@ ResponseSurfaceFit fit_response_surface(const Eigen::MatrixXd& x_actual, const E
       ce.aliased = true;
       ce.estimate = ce.std_error = ce.t = ce.p = ce.ci95_low = ce.ci95_high = ce.vif = kNaN;
     } else {
-      ce.estimate = beta(c);
+      ce.estimate = ls.beta(static_cast<long>(t));
       ce.std_error = std::sqrt(ms_res * xtx_inv(c, c));
       ce.t = ce.estimate / ce.std_error;
       ce.p = t_pvalue_two_sided(ce.t, fit.df_residual);
