@@ -10,6 +10,7 @@
 
 #include "arguments.hpp"
 #include "cli_common.hpp"
+#include "error_contract.hpp"
 #include "granum/campaign/study_file.hpp"
 #include "granum/core/atomic_file.hpp"
 #include "granum/geometry/seed_catalogue.hpp"
@@ -21,6 +22,12 @@
 namespace granum::cli {
 
 namespace {
+
+constexpr const char* kPluginsUsage =
+    "usage: granum plugins [KIND] | plugins show KIND NAME | plugins show TABLE | plugins --markdown [FILE]\n"
+    "  TABLE: a table of the core (simulation, checkpoint, checks, start, plugins, materials) or an input\n"
+    "         file other than a scenario (study-file, trace-file, sim-trace-file, joint-file,\n"
+    "         seed-catalogue)\n";
 
 std::string unit_of(const ParamSpec& s) { return (s.unit.empty() || s.unit == "-") ? "" : s.unit; }
 
@@ -129,44 +136,35 @@ std::string markdown(const Registry& reg) {
 }
 
 // The kind as the user typed it ("walls" and "contacts" mean "wall" and "contact"), or an error with the known kinds.
-bool resolve_kind(std::string& kind) {
+// The kind as the registry names it ("walls" is "wall"); an unknown kind is refused with the closest one.
+void resolve_kind(std::string& kind) {
   std::vector<std::string> kinds;
   for (Kind k : all_kinds()) kinds.push_back(to_string(k));
-  if (std::find(kinds.begin(), kinds.end(), kind) != kinds.end()) return true;
+  if (std::find(kinds.begin(), kinds.end(), kind) != kinds.end()) return;
   if (kind.size() > 1 && kind.back() == 's' &&
       std::find(kinds.begin(), kinds.end(), kind.substr(0, kind.size() - 1)) != kinds.end()) {
     kind.pop_back();
-    return true;
+    return;
   }
   const std::string m = closest_match(kind, kinds);
-  fmt::print(stderr, "error: unknown plugin kind '{}'{}; the kinds are {}\n", kind,
-             m.empty() ? "" : " (did you mean '" + m + "'?)", fmt::join(kinds, ", "));
-  return false;
+  throw std::invalid_argument(fmt::format("unknown plugin kind '{}'{}; the kinds are {}", kind,
+                                          m.empty() ? "" : " (did you mean '" + m + "'?)", fmt::join(kinds, ", ")));
 }
 
-}  // namespace
-
-int cmd_plugins(const std::vector<std::string>& args) {
+int plugins(const std::vector<std::string>& args) {
   OptionSpec spec;
   spec.flags = {"markdown", "help"};
   spec.short_names = {{"-h", "help"}};
   spec.max_positionals = 3;  // show KIND NAME
-  Arguments a;
-  try {
-    a = Arguments::parse(args, spec, "plugins");
+  const Arguments a = Arguments::parse(args, spec, "plugins");
+  {
     const auto& p = a.positionals();
     const bool show = !p.empty() && p.front() == "show";
     if ((a.has("markdown") && p.size() > 1) || (!show && p.size() > 1))
       throw ArgumentError(fmt::format("unexpected argument '{}'", p.back()));
-  } catch (const ArgumentError& e) {
-    fmt::print(stderr, "granum plugins: error: {}\n", e.what());
-    return kBadInput;
   }
   if (a.has("help")) {
-    fmt::print("usage: granum plugins [KIND] | plugins show KIND NAME | plugins show TABLE | plugins --markdown [FILE]\n"
-               "  TABLE: a table of the core (simulation, checkpoint, checks, start, plugins, materials) or an input\n"
-               "         file other than a scenario (study-file, trace-file, sim-trace-file, joint-file,\n"
-               "         seed-catalogue)\n");
+    fmt::print("{}", kPluginsUsage);
     return kOk;
   }
   const std::vector<std::string>& pos = a.positionals();
@@ -198,26 +196,22 @@ int cmd_plugins(const std::vector<std::string>& args) {
         return kOk;
       }
       const std::string m = closest_match(table, tables);
-      fmt::print(stderr, "error: no core table or input file '{}'{}; they are {} (or give KIND NAME for a plugin)\n", table,
-                 m.empty() ? "" : " (did you mean '" + m + "'?)", fmt::join(tables, ", "));
-      return kBadInput;
+      throw std::invalid_argument(fmt::format("no core table or input file '{}'{}; they are {} (or give KIND NAME for a "
+                                              "plugin)", table, m.empty() ? "" : " (did you mean '" + m + "'?)",
+                                              fmt::join(tables, ", ")));
     }
-    if (pos.size() < 3) {
-      fmt::print(stderr, "usage: granum plugins show KIND NAME | granum plugins show TABLE (simulation, checks, ...)\n");
-      return kBadInput;
-    }
+    if (pos.size() < 3) throw ArgumentError("show needs KIND NAME or a TABLE (simulation, checks, ...)");
     std::string kind = pos[1];
     const std::string name = pos[2];
-    if (!resolve_kind(kind)) return kBadInput;
+    resolve_kind(kind);
     for (Kind k : all_kinds()) {
       if (kind != to_string(k)) continue;
       const auto* e = reg.find(k, name);
       if (!e) {
         auto names = reg.names(k);
         auto m = closest_match(name, names);
-        fmt::print(stderr, "error: no {} plugin named '{}'{}\n  known: {}\n", kind, name,
-                   m.empty() ? "" : " (did you mean '" + m + "'?)", fmt::join(names, ", "));
-        return kBadInput;
+        throw std::invalid_argument(fmt::format("no {} plugin named '{}'{}\n  known: {}", kind, name,
+                                                m.empty() ? "" : " (did you mean '" + m + "'?)", fmt::join(names, ", ")));
       }
       std::string out = fmt::format("{} {}{}\n  {}\n  library: {}\n\nparameters:\n", kind, name,
                                     k == Kind::contact_model ? fmt::format(" (slot {})", to_string(e->slot)) : "",
@@ -242,12 +236,10 @@ int cmd_plugins(const std::vector<std::string>& args) {
       fmt::print("{}", out);
       return kOk;
     }
-    fmt::print(stderr, "error: unknown plugin kind '{}' (contact, shape, wall, integrator, observer, inserter)\n",
-               kind);
-    return kBadInput;
+    throw std::invalid_argument(fmt::format("unknown plugin kind '{}'", kind));  // resolve_kind lets none through
   }
   std::string only = pos.empty() ? "" : pos.front();
-  if (!only.empty() && !resolve_kind(only)) return kBadInput;
+  if (!only.empty()) resolve_kind(only);
   for (Kind k : all_kinds()) {
     if (!only.empty() && only != to_string(k)) continue;
     auto names = reg.names(k);
@@ -267,6 +259,12 @@ int cmd_plugins(const std::vector<std::string>& args) {
              to_string(rt->loader().isa()), isa_env && *isa_env ? isa_env : "auto");
   for (const auto& e : errors) fmt::print(stderr, "warning: {}\n", e);
   return kOk;
+}
+
+}  // namespace
+
+int cmd_plugins(const std::vector<std::string>& args) {
+  return under_contract({"plugins", kPluginsUsage, kBadInput}, [&args] { return plugins(args); });
 }
 
 }  // namespace granum::cli

@@ -3,10 +3,9 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include <cstdio>
-
 #include "arguments.hpp"
 #include "cli_common.hpp"
+#include "error_contract.hpp"
 #include "granum/run/run_scenario.hpp"
 
 namespace granum::cli {
@@ -15,12 +14,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void run_usage(std::FILE* to = stderr) {
-  fmt::print(to,
-             "usage: granum run SCENARIO [--set key=value]... [--bed BED] [--output DIR] [--force] [--threads N]\n"
-             "       granum run --restart CHECKPOINT [--output DIR] [--force] [--threads N]\n"
-             "       granum check SCENARIO [--set key=value]...\n");
-}
+constexpr const char* kRunUsage =
+    "usage: granum run SCENARIO [--set key=value]... [--bed BED] [--output DIR] [--force] [--threads N]\n"
+    "       granum run --restart CHECKPOINT [--output DIR] [--force] [--threads N]\n"
+    "       granum check SCENARIO [--set key=value]...\n";
 
 void print_report(const run::RunReport& r) {
   fmt::print("results ({}):\n", (r.dir / "results.json").string());
@@ -66,31 +63,25 @@ run::RunOptions run_options_of(const std::vector<std::string>& args, const Argum
 }  // namespace
 
 int cmd_run(const std::vector<std::string>& args, bool check_only, spdlog::logger& log) {
-  Arguments a;
-  try {
-    a = Arguments::parse(args, run_options(check_only), check_only ? "check" : "run");
-  } catch (const ArgumentError& e) {
-    fmt::print(stderr, "granum {}: error: {}\n", check_only ? "check" : "run", e.what());
-    run_usage();
-    return kBadInput;
-  }
-  if (a.has("help")) {
-    run_usage(stdout);
-    return kOk;
-  }
-  const run::RunOptions opt = run_options_of(args, a);
-  if (opt.scenario.empty() && opt.restart.empty()) {
-    run_usage();
-    return kBadInput;
-  }
-  auto rt = make_runtime();
-  if (check_only) {
-    fmt::print("{}", run::check_scenario(opt, *rt, log));
-    return kOk;
-  }
-  const run::RunReport report = run::run_scenario(opt, *rt, log);
-  if (report.record.steps > 0 || !report.record.results.empty()) print_report(report);
-  return report.status == run::RunStatus::ok ? kOk : kRuntimeFailure;
+  // a run that fails for any other reason than its input is a failed run (3)
+  return under_contract({check_only ? "check" : "run", kRunUsage, kRuntimeFailure}, [&]() -> int {
+    const Arguments a = Arguments::parse(args, run_options(check_only), check_only ? "check" : "run");
+    if (a.has("help")) {
+      fmt::print("{}", kRunUsage);
+      return kOk;
+    }
+    const run::RunOptions opt = run_options_of(args, a);
+    if (opt.scenario.empty() && opt.restart.empty())
+      throw ArgumentError(check_only ? "a SCENARIO is needed" : "a SCENARIO or --restart CHECKPOINT is needed");
+    auto rt = make_runtime();
+    if (check_only) {
+      fmt::print("{}", run::check_scenario(opt, *rt, log));
+      return kOk;
+    }
+    const run::RunReport report = run::run_scenario(opt, *rt, log);
+    if (report.record.steps > 0 || !report.record.results.empty()) print_report(report);
+    return report.status == run::RunStatus::ok ? kOk : kRuntimeFailure;
+  });
 }
 
 }  // namespace granum::cli
