@@ -84,6 +84,11 @@ add_test(NAME "integration: no tracked file points outside the repository"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/standalone.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties("integration: no tracked file points outside the repository" PROPERTIES LABELS "integration")
 
+# Every shipped example scenario validates and builds (granum check).
+add_test(NAME "integration: every example scenario passes granum check"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/example_scenarios.sh $<TARGET_FILE:granum_cli> ${CMAKE_SOURCE_DIR})
+set_tests_properties("integration: every example scenario passes granum check" PROPERTIES LABELS "integration")
+
 # docs/reference.md is generated from the schemas that validate scenarios: it must be what the build prints.
 add_test(NAME "integration: docs/reference.md is what granum plugins --markdown prints"
          COMMAND bash -c "diff -u \"$1\" <(\"$0\" plugins --markdown) || { echo 'regenerate: granum plugins --markdown docs/reference.md'; exit 1; }"

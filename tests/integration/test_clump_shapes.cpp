@@ -1,6 +1,7 @@
 // shape/clump and shape/ellipsoid_clump through a scenario. References: the union volume of two overlapping equal
 // spheres (two spheres minus their lens, pi (4r + d)(2r - d)^2 / 12), a sphere (an ellipsoid clump of L = W = T),
-// and the construction's promise that the clump is exactly L long, W wide and T thick.
+// and the construction's promise that the clump is exactly L long, W wide and T thick; the paddy example's grain
+// against the published measurements of that grain (share/data/seeds/paddy_alikazemi.csv).
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -8,6 +9,7 @@
 #include <string>
 
 #include "cli_run.hpp"
+#include "granum/io/csv_table.hpp"
 #include "granum/scenario/builder.hpp"
 #include "granum/scenario/scenario.hpp"
 
@@ -117,6 +119,28 @@ sizes = [{ length = 7.0e-3, width = 2.2e-3, thickness = 1.7e-3, fraction = 3.0 }
   CHECK_THAT(error_of("[shapes.s]\ntype = \"ellipsoid_clump\"\nmaterial = \"grain\"\nlength = 4.0e-3\nwidth = 3.0e-3\n"
                       "thickness = 1.0e-3\nper_row = 4\n", d),
              Catch::Contains("must be odd"));
+}
+
+TEST_CASE("examples/other_seeds/paddy_alikazemi.toml: the grain has the measured size and mass", "[integration][shape]") {
+  const fs::path src(GRANUM_SOURCE_DIR);
+  const io::CsvTable m = io::CsvTable::read(src / "share" / "data" / "seeds" / "paddy_alikazemi.csv");
+  std::size_t row = 0;
+  while (m.number(row, "moisture_db_percent") != 8.0) ++row;  // the example is the 8 % d.b. grain
+  Runtime rt({fs::path(GRANUM_BUILD_PLUGIN_DIR)});
+  rt.share_dir = src / "share";
+  Scenario sc = load_scenario(src / "examples" / "other_seeds" / "paddy_alikazemi.toml", {}, rt);
+  const auto shapes = build_scenario(sc, rt, nullptr).shapes;
+  REQUIRE(shapes.size() == 1);
+  const Vec3 lwt = extents(shapes[0]);
+  CHECK(lwt.x() == Approx(m.number(row, "length_mm") * 1e-3).epsilon(1e-6));
+  CHECK(lwt.y() == Approx(m.number(row, "width_mm") * 1e-3).epsilon(1e-6));
+  CHECK(lwt.z() == Approx(m.number(row, "thickness_mm") * 1e-3).epsilon(1e-6));
+  // One grain weighs the thousandth part of the thousand-grain mass (the density is chosen for it: within 0.5 %).
+  CHECK(shapes[0].mass == Approx(m.number(row, "thousand_grain_mass_g") * 1e-6).epsilon(5e-3));
+  // The clump's union is the grain's volume less what spheres cannot fill: 85-100 % of the measured volume.
+  const double fill = shapes[0].volume / (m.number(row, "volume_mm3") * 1e-9);
+  CHECK(fill > 0.85);
+  CHECK(fill < 1.0);
 }
 
 }  // namespace test_clump_shapes_cases
