@@ -48,11 +48,12 @@ granum_module(geometry DEPENDS granum_core)
 granum_module(analysis DEPENDS granum_geometry granum_io)
 granum_module(output DEPENDS granum_geometry granum_io)
 granum_module(study DEPENDS granum_io)
+granum_module(uncertainty DEPENDS granum_study)
 granum_module(trace DEPENDS granum_study granum_campaign)  # campaign: the run farm of simulation-backed traces
 # In a unity build the two statistics modules are each one unit: most of their compile time is instantiating the
 # same Eigen decompositions and matrix products (and Boost.Math's special functions) in every unit; the study module
 # as one unit took 55 % of the CPU time of its five default units (g++ 12, -O3).
-set_target_properties(granum_study granum_trace PROPERTIES UNITY_BUILD_BATCH_SIZE 0)
+set_target_properties(granum_study granum_uncertainty granum_trace PROPERTIES UNITY_BUILD_BATCH_SIZE 0)
 granum_module(engine DEPENDS granum_geometry granum_analysis granum_output)
 granum_module(scenario DEPENDS granum_engine)
 granum_module(run DEPENDS granum_scenario)
@@ -176,7 +177,8 @@ set_target_properties(granum_sdk_closed PROPERTIES UNITY_BUILD OFF)
 # into shared objects, and a test that links one of them then needs what all of its files need:
 #   granum_app_arguments  the argv parser (tests/unit/app);
 #   granum_app_errors     the exit contract of every command (error_contract.hpp);
-#   granum_app_study      study fit/anova/optimize/posterior/joint: the study module alone (test_study);
+#   granum_app_study      study fit/anova/optimize/posterior/joint: the study and uncertainty modules (test_study,
+#                         test_uncertainty);
 #   granum_app_trace      trace: the trace module and what it depends on (test_trace);
 #   granum_app            run, check, plugins, study run: every module.
 file(GLOB app_sources CONFIGURE_DEPENDS app/*.cpp)

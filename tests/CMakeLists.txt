@@ -51,7 +51,8 @@ foreach(m core io geometry analysis output scenario campaign)
 endforeach()
 # The study and trace tests also drive `granum study ...` and `granum trace ...` in-process, through the
 # executable's command library (framework/app/), to check its option handling, messages and exit codes.
-granum_unit_test(study granum_app_study)
+granum_unit_test(study granum_app_study granum_uncertainty)  # the study commands include posterior and joint
+granum_unit_test(uncertainty granum_app_study)
 granum_unit_test(trace granum_app_trace)
 # The executable's argv parser, alone (the app library before the io module it reads numbers with).
 add_executable(test_app unit/app/test_arguments.cpp $<TARGET_OBJECTS:granum_catch_main>)
@@ -65,13 +66,13 @@ granum_unit_test(engine granum_laws_hertz_mindlin granum_laws_rolling granum_law
 # in a namespace of its own (test_<file>_cases), so same-named helpers of two files do not collide. The statistics
 # tests are merged into few, large units: their costly part is instantiating the same Eigen decompositions and
 # products, once per unit (a whole module in one unit compiled in 55 % of the CPU time of its five default units).
-foreach(t test_study test_trace)
+foreach(t test_study test_uncertainty test_trace)
   if(TARGET ${t})
     set_target_properties(${t} PROPERTIES UNITY_BUILD_BATCH_SIZE 24)
   endif()
 endforeach()
 if(GRANUM_FUZZ)
-  foreach(t test_engine test_study test_trace)
+  foreach(t test_engine test_study test_uncertainty test_trace)
     if(TARGET ${t})
       target_compile_options(${t} PRIVATE -O1)  # after the directory's -O0: the last -O wins
     endif()

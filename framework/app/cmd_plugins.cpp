@@ -15,7 +15,7 @@
 #include "granum/core/atomic_file.hpp"
 #include "granum/geometry/seed_catalogue.hpp"
 #include "granum/scenario/core_reference.hpp"
-#include "granum/study/joint.hpp"
+#include "granum/uncertainty/joint.hpp"
 #include "granum/trace/simulation_trace.hpp"
 #include "granum/trace/trace_spec.hpp"
 
@@ -58,11 +58,11 @@ std::vector<CoreSection> input_files() {
            trace::trace_file_schema()},
           {"joint-file", "A joint calibration over several measured conditions, `granum study joint JOINT.toml` "
                          "(docs/uncertainty.md).",
-           study::joint_file_schema()},
-          {"joint-file parameters.NAME", "One calibrated parameter of a joint-file.", study::joint_parameter_schema()},
+           uncertainty::joint_file_schema()},
+          {"joint-file parameters.NAME", "One calibrated parameter of a joint-file.", uncertainty::joint_parameter_schema()},
           {"joint-file conditions.NAME", "One measured condition of a joint-file; a [sequential.NAME] step has the "
                                          "same fields and `point`.",
-           study::joint_condition_schema(false)},
+           uncertainty::joint_condition_schema(false)},
           {"sim-trace-file", "A simulation-backed trace, `granum trace TRACE.toml` with [model] scenario = ...: the "
                              "scenario, the declared parameters, the data and its conditions, the candidate effects "
                              "(docs/trace.md).",

@@ -1,4 +1,4 @@
-// `granum study joint SPEC.toml [--json OUT.json] ...`: read into a study::JointRequest.
+// `granum study joint SPEC.toml [--json OUT.json] ...`: read into a uncertainty::JointRequest.
 #include <iostream>
 
 #include "study_commands.hpp"
@@ -9,13 +9,13 @@ int study_joint(const std::vector<std::string>& args) {
   OptionSpec spec;
   spec.valued = {"json", "svg", "samples", "seed", "iterations", "thin", "chains"};
   const Arguments a = Arguments::parse(args, spec, "joint");
-  study::JointRequest rq;
+  uncertainty::JointRequest rq;
   rq.spec = study_input(a);
   rq.chain = chain_request(a);
   rq.json = a.value("json");
   rq.svg = a.value("svg");
   rq.samples = a.value("samples");
-  study::run_joint(rq, std::cout);
+  uncertainty::run_joint(rq, std::cout);
   return kOk;
 }
 

@@ -1,9 +1,9 @@
-// `granum study posterior FIT.json --data CSV --response COL ...`: read into a study::PosteriorRequest.
+// `granum study posterior FIT.json --data CSV --response COL ...`: read into a uncertainty::PosteriorRequest.
 #include <iostream>
 
 #include <fmt/format.h>
 
-#include "granum/study/posterior_data.hpp"
+#include "granum/uncertainty/posterior_data.hpp"
 #include "study_commands.hpp"
 
 namespace granum::cli {
@@ -21,15 +21,15 @@ OptionSpec posterior_option_spec() {
 // NAME=VALUE items; the library's reader names the option in its message.
 std::vector<std::pair<std::string, std::string>> assignments(const Arguments& a, const std::string& key) {
   try {
-    return study::parse_assignments(a.value(key), "--" + key);
+    return uncertainty::parse_assignments(a.value(key), "--" + key);
   } catch (const std::invalid_argument& e) {
     throw ArgumentError(e.what());
   }
 }
 
 // --range A=LO:HI,...
-std::vector<study::ParameterRange> parameter_ranges(const Arguments& a) {
-  std::vector<study::ParameterRange> out;
+std::vector<uncertainty::ParameterRange> parameter_ranges(const Arguments& a) {
+  std::vector<uncertainty::ParameterRange> out;
   for (const auto& [k, v] : assignments(a, "range")) {
     const auto c = v.find(':');
     if (c == std::string::npos) throw ArgumentError(fmt::format("--range: '{}' is not LOW:HIGH", v));
@@ -39,30 +39,30 @@ std::vector<study::ParameterRange> parameter_ranges(const Arguments& a) {
 }
 
 // --prior A=normal:MEAN:SD|uniform,...
-std::vector<study::ParameterPrior> parameter_priors(const Arguments& a) {
-  std::vector<study::ParameterPrior> out;
+std::vector<uncertainty::ParameterPrior> parameter_priors(const Arguments& a) {
+  std::vector<uncertainty::ParameterPrior> out;
   for (const auto& [k, v] : assignments(a, "prior")) {
     if (v == "uniform") {
-      out.push_back({k, study::PriorKind::Uniform, 0, 0});
+      out.push_back({k, uncertainty::PriorKind::Uniform, 0, 0});
       continue;
     }
     if (v.rfind("normal:", 0) != 0) throw ArgumentError(fmt::format("--prior: '{}' is not normal:MEAN:SD or uniform", v));
     const std::string rest = v.substr(7);
     const auto c = rest.find(':');
     if (c == std::string::npos) throw ArgumentError(fmt::format("--prior: '{}' is not normal:MEAN:SD", v));
-    out.push_back({k, study::PriorKind::Normal, parse_number(rest.substr(0, c), "--prior"),
+    out.push_back({k, uncertainty::PriorKind::Normal, parse_number(rest.substr(0, c), "--prior"),
                    parse_number(rest.substr(c + 1), "--prior")});
   }
   return out;
 }
 
 // --candidate NAME=FIT.json:SD[:N]
-study::CandidateRequest candidate_option(const std::string& spec) {
+uncertainty::CandidateRequest candidate_option(const std::string& spec) {
   const auto eq = spec.find('=');
   const auto parts = eq == std::string::npos ? std::vector<std::string>{} : split_list(spec.substr(eq + 1), ':');
   if (eq == std::string::npos || eq == 0 || parts.size() < 2 || parts.size() > 3)
     throw ArgumentError(fmt::format("--candidate: '{}' is not NAME=FIT.json:SD[:N]", spec));
-  study::CandidateRequest c;
+  uncertainty::CandidateRequest c;
   c.name = spec.substr(0, eq);
   c.fit = parts[0];
   c.noise_sd = parse_number(parts[1], "--candidate SD");
@@ -81,8 +81,8 @@ std::optional<std::pair<std::string, std::string>> axes_option(const Arguments& 
 
 }  // namespace
 
-study::ChainRequest chain_request(const Arguments& a) {
-  study::ChainRequest c;
+uncertainty::ChainRequest chain_request(const Arguments& a) {
+  uncertainty::ChainRequest c;
   if (const auto v = a.number("chains")) c.chains = static_cast<int>(*v);
   if (const auto v = a.number("iterations")) c.iterations = static_cast<int>(*v);
   if (const auto v = a.number("thin")) c.thin = static_cast<int>(*v);
@@ -92,7 +92,7 @@ study::ChainRequest chain_request(const Arguments& a) {
 
 int study_posterior(const std::vector<std::string>& args) {
   const Arguments a = Arguments::parse(args, posterior_option_spec(), "posterior");
-  study::PosteriorRequest rq;
+  uncertainty::PosteriorRequest rq;
   rq.fit = study_input(a);
   rq.data = a.need("data");
   rq.response = a.need("response");
@@ -106,7 +106,7 @@ int study_posterior(const std::vector<std::string>& args) {
   rq.json = a.value("json");
   rq.svg = a.value("svg");
   rq.samples = a.value("samples");
-  study::run_posterior(rq, std::cout);
+  uncertainty::run_posterior(rq, std::cout);
   return kOk;
 }
 

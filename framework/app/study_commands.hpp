@@ -7,7 +7,7 @@
 
 #include "arguments.hpp"
 #include "commands.hpp"
-#include "granum/study/posterior_workflow.hpp"
+#include "granum/uncertainty/posterior_workflow.hpp"
 
 namespace granum::cli {
 
@@ -27,6 +27,6 @@ std::string study_input(const Arguments& a);
 void check_factor_keys(const std::map<std::string, std::string>& m, const std::vector<std::string>& factors,
                        const std::string& option);
 // --chains, --iterations, --thin, --seed of `posterior` and `joint`.
-study::ChainRequest chain_request(const Arguments& a);
+uncertainty::ChainRequest chain_request(const Arguments& a);
 
 }  // namespace granum::cli

@@ -19,11 +19,11 @@
 #include "granum/study/response_model.hpp"
 #include "granum/study/response_surface.hpp"
 
-namespace granum::study {
+namespace granum::uncertainty {
 
 // A fitted response surface with its prediction variance.
 struct Surrogate {
-  ResponseModel model;
+  study::ResponseModel model;
   std::vector<int> estimated;   // indices of the estimated (non-aliased) terms
   Eigen::MatrixXd xtx_inv;      // (X'X)^-1 over the estimated terms, coded units; empty = exact function
   double s2 = 0.0;              // residual mean square of the fit
@@ -35,12 +35,12 @@ struct Surrogate {
   double variance(const Eigen::VectorXd& actual) const;
 };
 
-Surrogate surrogate_from_fit(const ResponseSurfaceFit& fit);
+Surrogate surrogate_from_fit(const study::ResponseSurfaceFit& fit);
 // From `granum study fit --json` output: (X'X)^-1 is recomputed from the design points in "diagnostics" and the
 // residual variance from "std_dev". Throws std::invalid_argument naming the missing key.
 Surrogate surrogate_from_json(const nlohmann::json& j);
 // A known function without prediction error (synthetic problems, tests).
-Surrogate exact_surrogate(const ResponseModel& model);
+Surrogate exact_surrogate(const study::ResponseModel& model);
 
 // Measured replicates of one condition, summarised.
 struct Observation {
@@ -105,4 +105,4 @@ struct CalibrationProblem {
 // log density of a Student-t with df (infinite df: normal) at z, location 0 and the given scale.
 double log_student_t(double x, double scale, double df);
 
-}  // namespace granum::study
+}  // namespace granum::uncertainty

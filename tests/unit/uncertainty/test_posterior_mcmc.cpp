@@ -6,10 +6,11 @@
 
 #include <Eigen/Dense>
 
-#include "granum/study/posterior_mcmc.hpp"
+#include "granum/uncertainty/posterior_mcmc.hpp"
 #include "granum/study/random.hpp"
 
 using namespace granum::study;
+using namespace granum::uncertainty;
 
 namespace {
 // Independent normal draws for reference chains (Box-Muller on the raw generator output).

@@ -10,9 +10,9 @@
 #include <Eigen/Core>
 
 #include "granum/params.hpp"
-#include "granum/study/posterior_model.hpp"
+#include "granum/uncertainty/posterior_model.hpp"
 
-namespace granum::study {
+namespace granum::uncertainty {
 
 // One step of the sequential procedure: a pooled condition and the point chosen for its new parameters.
 struct SequentialStep {
@@ -47,4 +47,4 @@ struct SequentialResult {
 // touches stay at their box centre.
 SequentialResult sequential_estimate(const JointSpec& spec);
 
-}  // namespace granum::study
+}  // namespace granum::uncertainty

@@ -1,5 +1,5 @@
 // Reports of a posterior: text, JSON, samples CSV, predictions of the measured conditions.
-#include "granum/study/posterior_report.hpp"
+#include "granum/uncertainty/posterior_report.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +10,7 @@
 #include "granum/study/distributions.hpp"
 #include "granum/study/random.hpp"
 
-namespace granum::study {
+namespace granum::uncertainty {
 
 using granum::io::finite_or_null;
 using nlohmann::json;
@@ -20,8 +20,8 @@ std::vector<ConditionPrediction> condition_predictions(const CalibrationProblem&
   std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ULL);
   auto normal = [&] {
     double u1 = 0;
-    do { u1 = uniform01(rng); } while (u1 <= 0);
-    return std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * uniform01(rng));
+    do { u1 = study::uniform01(rng); } while (u1 <= 0);
+    return std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * study::uniform01(rng));
   };
   const double tail = 0.5 * (1 - post.level);
   std::vector<ConditionPrediction> out;
@@ -32,7 +32,7 @@ std::vector<ConditionPrediction> condition_predictions(const CalibrationProblem&
     p.name = t.name;
     p.replicates = t.data.n;
     p.measured_mean = t.data.mean;
-    const double tc = t.data.known_sd ? 1.959964 : t_critical_two_sided(1 - post.level, t.data.df());
+    const double tc = t.data.known_sd ? 1.959964 : study::t_critical_two_sided(1 - post.level, t.data.df());
     p.measured_low = t.data.mean - tc * std::sqrt(t.data.var_of_mean());
     p.measured_high = t.data.mean + tc * std::sqrt(t.data.var_of_mean());
     std::vector<double> mu;
@@ -230,4 +230,4 @@ std::string samples_csv(const CalibrationProblem& pb, const PosteriorResult& pos
   return s;
 }
 
-}  // namespace granum::study
+}  // namespace granum::uncertainty

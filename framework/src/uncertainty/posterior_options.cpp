@@ -4,9 +4,9 @@
 
 #include <fmt/format.h>
 
-#include "granum/study/posterior_workflow.hpp"
+#include "granum/uncertainty/posterior_workflow.hpp"
 
-namespace granum::study {
+namespace granum::uncertainty {
 
 void apply_ranges_and_priors(CalibrationProblem& pb, const std::vector<ParameterRange>& ranges,
                              const std::vector<ParameterPrior>& priors) {
@@ -51,4 +51,4 @@ PosteriorOptions posterior_options(const ChainRequest& chain, int default_iterat
   return o;
 }
 
-}  // namespace granum::study
+}  // namespace granum::uncertainty

@@ -7,10 +7,10 @@
 #include <Eigen/Cholesky>
 #include <fmt/format.h>
 
-#include "granum/study/posterior_mcmc.hpp"
+#include "granum/uncertainty/posterior_mcmc.hpp"
 #include "granum/study/random.hpp"
 
-namespace granum::study {
+namespace granum::uncertainty {
 
 namespace {
 
@@ -23,8 +23,8 @@ struct Normal01 {
   double operator()() {
     if (has_spare) { has_spare = false; return spare; }
     double u1 = 0;
-    do { u1 = uniform01(rng); } while (u1 <= 0.0);
-    const double u2 = uniform01(rng);
+    do { u1 = study::uniform01(rng); } while (u1 <= 0.0);
+    const double u2 = study::uniform01(rng);
     const double r = std::sqrt(-2.0 * std::log(u1));
     spare = r * std::sin(2 * M_PI * u2);
     has_spare = true;
@@ -108,7 +108,7 @@ struct Chain {
       y = x + std::exp(log_lambda) * (chol * z);
       const double ly = f(y);
       const double log_alpha = std::isfinite(ly) ? std::min(0.0, ly - lp) : -INFINITY;
-      const bool accept = std::log(std::max(uniform01(rng), 1e-300)) < log_alpha;
+      const bool accept = std::log(std::max(study::uniform01(rng), 1e-300)) < log_alpha;
       if (accept) { x = y; lp = ly; }
       if (it < warmup) {
         // Robbins-Monro on the global scale towards 0.234 acceptance; step size decays so the scale settles.
@@ -213,4 +213,4 @@ McmcResult adaptive_metropolis(const LogDensity& f, const std::vector<Eigen::Vec
   return r;
 }
 
-}  // namespace granum::study
+}  // namespace granum::uncertainty

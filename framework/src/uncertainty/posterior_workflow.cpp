@@ -8,13 +8,13 @@
 #include <fmt/format.h>
 
 #include "granum/io/json_file.hpp"
-#include "granum/study/posterior_data.hpp"
-#include "granum/study/posterior_report.hpp"
-#include "granum/study/posterior_workflow.hpp"
-#include "study/calibration_outcome.hpp"
+#include "granum/uncertainty/posterior_data.hpp"
+#include "granum/uncertainty/posterior_report.hpp"
+#include "granum/uncertainty/posterior_workflow.hpp"
+#include "uncertainty/calibration_outcome.hpp"
 #include "study/workflow_files.hpp"
 
-namespace granum::study {
+namespace granum::uncertainty {
 
 using nlohmann::json;
 
@@ -38,7 +38,7 @@ std::string where_text(const PosteriorRequest& rq) {
 }
 
 // Every factor of the fit not held fixed; its box the design's range.
-CalibrationProblem problem_of(const PosteriorRequest& rq, const ResponseModel& m, const json& fit) {
+CalibrationProblem problem_of(const PosteriorRequest& rq, const study::ResponseModel& m, const json& fit) {
   for (const auto& [k, v] : rq.fixed)
     if (std::find(m.factors.begin(), m.factors.end(), k) == m.factors.end())
       throw std::invalid_argument(fmt::format("--fixed: '{}' is not a factor of {}", k, rq.fit));
@@ -94,7 +94,7 @@ void report_solution_band(const CalibrationProblem& pb, const PosteriorResult& p
 void run_posterior(const PosteriorRequest& rq, std::ostream& out) {
   const auto surrogate = load_surrogate(rq.fit);
   const json fit = io::read_json(rq.fit);
-  const ResponseModel& m = surrogate->model;
+  const study::ResponseModel& m = surrogate->model;
   CalibrationProblem pb = problem_of(rq, m, fit);
   const Observation obs = observation_from_csv(rq.data, rq.response, rq.where);
   const std::string where = where_text(rq);
@@ -131,4 +131,4 @@ void run_posterior(const PosteriorRequest& rq, std::ostream& out) {
   }
 }
 
-}  // namespace granum::study
+}  // namespace granum::uncertainty

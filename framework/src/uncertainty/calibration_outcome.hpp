@@ -8,11 +8,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "granum/study/identifiability.hpp"
-#include "granum/study/posterior.hpp"
-#include "granum/study/posterior_report.hpp"
+#include "granum/uncertainty/identifiability.hpp"
+#include "granum/uncertainty/posterior.hpp"
+#include "granum/uncertainty/posterior_report.hpp"
 
-namespace granum::study::detail {
+namespace granum::uncertainty::detail {
 
 struct CalibrationOutcome {
   PosteriorResult post;
@@ -34,4 +34,4 @@ void add_outcome_json(nlohmann::json& j, const CalibrationProblem& pb, const Cal
 // Writes the samples CSV when `path` is not empty, and says so on out.
 void write_samples(const std::string& path, const CalibrationProblem& pb, const CalibrationOutcome& c, std::ostream& out);
 
-}  // namespace granum::study::detail
+}  // namespace granum::uncertainty::detail

@@ -9,10 +9,10 @@
 
 #include <Eigen/Core>
 
-#include "granum/study/posterior_mcmc.hpp"
-#include "granum/study/posterior_model.hpp"
+#include "granum/uncertainty/posterior_mcmc.hpp"
+#include "granum/uncertainty/posterior_model.hpp"
 
-namespace granum::study {
+namespace granum::uncertainty {
 
 struct PosteriorOptions {
   McmcOptions mcmc;
@@ -93,4 +93,4 @@ Eigen::VectorXd maximize_in_box(const std::function<double(const Eigen::VectorXd
                                 const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                                 const std::vector<bool>& free, double tolerance = 1e-7);
 
-}  // namespace granum::study
+}  // namespace granum::uncertainty

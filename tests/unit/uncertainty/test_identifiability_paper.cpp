@@ -6,13 +6,14 @@
 #include <memory>
 
 #include "granum/io/csv_table.hpp"
-#include "granum/study/identifiability.hpp"
-#include "granum/study/posterior.hpp"
+#include "granum/uncertainty/identifiability.hpp"
+#include "granum/uncertainty/posterior.hpp"
 #include "granum/study/random.hpp"
 #include "granum/study/response_surface.hpp"
 #include "paper_data_dir.hpp"
 
 using namespace granum::study;
+using namespace granum::uncertainty;
 
 namespace {
 using granum::test::kPaper;

@@ -13,11 +13,12 @@
 #include <memory>
 #include <string>
 
-#include "granum/study/posterior.hpp"
+#include "granum/uncertainty/posterior.hpp"
 #include "granum/study/random.hpp"
 #include "granum/study/response_surface.hpp"
 
 using namespace granum::study;
+using namespace granum::uncertainty;
 
 namespace {
 double normal(std::mt19937_64& rng) {

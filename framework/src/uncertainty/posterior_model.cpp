@@ -1,5 +1,5 @@
 // Likelihood and prior of a surrogate-backed calibration (see posterior_model.hpp for the formulas).
-#include "granum/study/posterior_model.hpp"
+#include "granum/uncertainty/posterior_model.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -10,7 +10,7 @@
 
 #include "granum/study/fit_json.hpp"
 
-namespace granum::study {
+namespace granum::uncertainty {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -22,7 +22,7 @@ void set_design(Surrogate& s, const Eigen::MatrixXd& x_actual) {
     if (!s.model.aliased[t]) s.estimated.push_back(static_cast<int>(t));
   Eigen::MatrixXd coded(x_actual.rows(), x_actual.cols());
   for (long i = 0; i < x_actual.rows(); ++i) coded.row(i) = s.model.to_coded(x_actual.row(i).transpose()).transpose();
-  const Eigen::MatrixXd full = model_matrix(s.model.terms, coded);
+  const Eigen::MatrixXd full = study::model_matrix(s.model.terms, coded);
   Eigen::MatrixXd x(full.rows(), static_cast<long>(s.estimated.size()));
   for (std::size_t c = 0; c < s.estimated.size(); ++c) x.col(static_cast<long>(c)) = full.col(s.estimated[c]);
   // Pseudo-inverse through a complete orthogonal decomposition: the estimated columns are full rank by
@@ -57,13 +57,13 @@ LikelihoodScratch& likelihood_scratch() {
 
 double Surrogate::variance(const Eigen::VectorXd& actual) const {
   if (xtx_inv.size() == 0 || s2 == 0.0) return 0.0;
-  const Eigen::RowVectorXd row = model_row(model.terms, model.to_coded(actual));
+  const Eigen::RowVectorXd row = study::model_row(model.terms, model.to_coded(actual));
   Eigen::VectorXd x0(static_cast<long>(estimated.size()));
   for (std::size_t c = 0; c < estimated.size(); ++c) x0(static_cast<long>(c)) = row(estimated[c]);
   return s2 * x0.dot(xtx_inv * x0);
 }
 
-Surrogate surrogate_from_fit(const ResponseSurfaceFit& fit) {
+Surrogate surrogate_from_fit(const study::ResponseSurfaceFit& fit) {
   Surrogate s;
   s.model = fit.model;
   s.name = fit.model.response;
@@ -76,7 +76,7 @@ Surrogate surrogate_from_fit(const ResponseSurfaceFit& fit) {
 
 Surrogate surrogate_from_json(const nlohmann::json& j) {
   Surrogate s;
-  s.model = model_from_json(j);
+  s.model = study::model_from_json(j);
   s.name = s.model.response;
   if (!j.contains("diagnostics") || !j["diagnostics"].is_array() || j["diagnostics"].empty())
     throw std::invalid_argument("fit JSON has no 'diagnostics' (the design points are needed for the prediction variance)");
@@ -103,7 +103,7 @@ Surrogate surrogate_from_json(const nlohmann::json& j) {
   return s;
 }
 
-Surrogate exact_surrogate(const ResponseModel& model) {
+Surrogate exact_surrogate(const study::ResponseModel& model) {
   Surrogate s;
   s.model = model;
   s.name = model.response;
@@ -173,7 +173,7 @@ double LikelihoodTerm::log_likelihood(const Eigen::VectorXd& theta) const {
   for (std::size_t f = 0; f < parameter.size(); ++f)
     s.x(static_cast<long>(f)) = parameter[f] >= 0 ? theta(parameter[f]) : fixed[f];
   sur.model.to_coded_into(s.x, s.coded);
-  model_row_into(sur.model.terms, s.coded, s.row);
+  study::model_row_into(sur.model.terms, s.coded, s.row);
   double v = 0.0;
   if (sur.xtx_inv.size() != 0 && sur.s2 != 0.0) {
     s.x0.resize(static_cast<long>(sur.estimated.size()));
@@ -270,4 +270,4 @@ LikelihoodTerm CalibrationProblem::make_term(const std::string& name, std::share
   return t;
 }
 
-}  // namespace granum::study
+}  // namespace granum::uncertainty

@@ -10,9 +10,9 @@
 #include <utility>
 #include <vector>
 
-#include "granum/study/posterior.hpp"
+#include "granum/uncertainty/posterior.hpp"
 
-namespace granum::study {
+namespace granum::uncertainty {
 
 // Sampler settings a caller may override; the rest are the workflow's defaults.
 struct ChainRequest {
@@ -68,4 +68,4 @@ void apply_ranges_and_priors(CalibrationProblem& problem, const std::vector<Para
 PosteriorOptions posterior_options(const ChainRequest& chain, int default_iterations, const CalibrationProblem& problem,
                                    const std::optional<std::pair<std::string, std::string>>& axes = std::nullopt);
 
-}  // namespace granum::study
+}  // namespace granum::uncertainty

@@ -5,9 +5,9 @@
 
 #include "granum/study/distributions.hpp"
 #include "granum/study/iso_line.hpp"
-#include "granum/study/posterior.hpp"
+#include "granum/uncertainty/posterior.hpp"
 
-namespace granum::study {
+namespace granum::uncertainty {
 
 double HdrGrid::at(double x, double y) const {
   const long n = xs.size(), m = ys.size();
@@ -121,8 +121,8 @@ SolutionBand solution_band(const CalibrationProblem& problem, const LikelihoodTe
     t(fy) = p(1);
     return t;
   };
-  const Box box{Eigen::Vector2d(px.lower, py.lower), Eigen::Vector2d(px.upper, py.upper)};
-  const IsoLine line = trace_iso_line([&](const Eigen::Vector2d& p) { return term.predict(theta(p)); }, box, b.target);
+  const study::Box box{Eigen::Vector2d(px.lower, py.lower), Eigen::Vector2d(px.upper, py.upper)};
+  const study::IsoLine line = study::trace_iso_line([&](const Eigen::Vector2d& p) { return term.predict(theta(p)); }, box, b.target);
   if (line.empty()) return b;
   b.polylines = line.polylines;
   b.points = line.points;
@@ -136,7 +136,7 @@ SolutionBand solution_band(const CalibrationProblem& problem, const LikelihoodTe
     const double dfy = (term.predict(theta(p + gy)) - term.predict(theta(p - gy))) / (2 * hy);
     double scale = 0, df = 0;
     term.noise(theta(p), scale, df);
-    const double z = t_critical_two_sided(1 - level, std::min(df, 1e7));
+    const double z = study::t_critical_two_sided(1 - level, std::min(df, 1e7));
     const double g = std::hypot(dfx, dfy);
     b.thickness.push_back(g > 0 ? 2 * z * scale / g : std::numeric_limits<double>::infinity());
   }
@@ -147,4 +147,4 @@ SolutionBand solution_band(const CalibrationProblem& problem, const LikelihoodTe
   return b;
 }
 
-}  // namespace granum::study
+}  // namespace granum::uncertainty

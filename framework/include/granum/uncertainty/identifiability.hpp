@@ -7,9 +7,9 @@
 
 #include <Eigen/Core>
 
-#include "granum/study/posterior.hpp"
+#include "granum/uncertainty/posterior.hpp"
 
-namespace granum::study {
+namespace granum::uncertainty {
 
 struct ProfileLikelihood {
   std::vector<double> values;   // parameter values (grid over the prior box)
@@ -73,4 +73,4 @@ IdentifiabilityReport identifiability_report(const CalibrationProblem& problem, 
 // A human-readable combination "0.998 A + 0.06 B" of prior-sd-scaled coefficients.
 std::string combination_text(const Eigen::VectorXd& v, const std::vector<std::string>& names);
 
-}  // namespace granum::study
+}  // namespace granum::uncertainty

@@ -10,7 +10,7 @@
 
 #include "granum/io/json_file.hpp"
 #include "commands.hpp"
-#include "cli_test_helpers.hpp"
+#include "../study/cli_test_helpers.hpp"
 #include "reduced_size.hpp"
 #include "paper_data_dir.hpp"
 #include "temp_dir.hpp"

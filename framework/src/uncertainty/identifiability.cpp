@@ -1,6 +1,6 @@
 // Identifiability report: profile likelihoods, local sensitivities, Fisher information and the expected shrink
 // of the posterior by each declared candidate experiment (preposterior analysis by importance reweighting).
-#include "granum/study/identifiability.hpp"
+#include "granum/uncertainty/identifiability.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +11,7 @@
 #include "granum/study/distributions.hpp"
 #include "granum/study/random.hpp"
 
-namespace granum::study {
+namespace granum::uncertainty {
 
 namespace {
 
@@ -52,7 +52,7 @@ ProfileLikelihood profile(const CalibrationProblem& pb, const PosteriorResult& p
   }
   double lmax = ll(post.map);
   for (double b : best) lmax = std::max(lmax, b);
-  p.threshold = chi2_quantile(level, 1.0);
+  p.threshold = study::chi2_quantile(level, 1.0);
   for (double b : best) p.deviance.push_back(std::max(0.0, 2 * (lmax - b)));
   // Interval: from the first to the last node under the threshold, crossings interpolated linearly.
   int first = -1, last = -1;
@@ -130,10 +130,10 @@ CandidateShrink candidate_shrink(const CalibrationProblem& pb, const PosteriorRe
   cs.min_weight_ess = static_cast<double>(n);
   for (int s = 0; s < o.outcomes; ++s) {
     // An outcome the candidate could give if the truth were a posterior draw (the preposterior predictive).
-    const long k = static_cast<long>(uniform_below(rng, static_cast<std::uint64_t>(n)));
+    const long k = static_cast<long>(study::uniform_below(rng, static_cast<std::uint64_t>(n)));
     double u1 = 0;
-    do { u1 = uniform01(rng); } while (u1 <= 0);
-    const double z = std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * uniform01(rng));
+    do { u1 = study::uniform01(rng); } while (u1 <= 0);
+    const double z = std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * study::uniform01(rng));
     const double y = pred(k) + scale(k) * z;
     Eigen::VectorXd lw(n);
     for (long i = 0; i < n; ++i) lw(i) = log_student_t(y - pred(i), scale(i), df(i));
@@ -211,4 +211,4 @@ IdentifiabilityReport identifiability_report(const CalibrationProblem& pb, const
   return rep;
 }
 
-}  // namespace granum::study
+}  // namespace granum::uncertainty

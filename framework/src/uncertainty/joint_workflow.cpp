@@ -4,13 +4,13 @@
 
 #include <fmt/format.h>
 
-#include "granum/study/joint.hpp"
-#include "granum/study/posterior_report.hpp"
-#include "granum/study/posterior_workflow.hpp"
-#include "study/calibration_outcome.hpp"
+#include "granum/uncertainty/joint.hpp"
+#include "granum/uncertainty/posterior_report.hpp"
+#include "granum/uncertainty/posterior_workflow.hpp"
+#include "uncertainty/calibration_outcome.hpp"
 #include "study/workflow_files.hpp"
 
-namespace granum::study {
+namespace granum::uncertainty {
 
 using nlohmann::json;
 
@@ -86,4 +86,4 @@ void run_joint(const JointRequest& rq, std::ostream& out) {
   if (!rq.svg.empty() && post.hdr) write_joint_svg(rq, pb, post, out);
 }
 
-}  // namespace granum::study
+}  // namespace granum::uncertainty

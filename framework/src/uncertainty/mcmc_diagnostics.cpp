@@ -4,9 +4,9 @@
 #include <cmath>
 #include <limits>
 
-#include "granum/study/posterior_mcmc.hpp"
+#include "granum/uncertainty/posterior_mcmc.hpp"
 
-namespace granum::study {
+namespace granum::uncertainty {
 
 namespace {
 double mean(const Eigen::VectorXd& v) { return v.mean(); }
@@ -77,4 +77,4 @@ double effective_sample_size(const std::vector<Eigen::VectorXd>& chains) {
   return m * static_cast<double>(n) / tau;
 }
 
-}  // namespace granum::study
+}  // namespace granum::uncertainty

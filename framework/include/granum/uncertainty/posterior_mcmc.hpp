@@ -15,7 +15,7 @@
 
 #include <Eigen/Core>
 
-namespace granum::study {
+namespace granum::uncertainty {
 
 struct McmcOptions {
   int chains = 4;
@@ -47,4 +47,4 @@ double split_rhat(const std::vector<Eigen::VectorXd>& chains);
 // Effective sample size of one scalar over several chains (Geyer's initial monotone sequence).
 double effective_sample_size(const std::vector<Eigen::VectorXd>& chains);
 
-}  // namespace granum::study
+}  // namespace granum::uncertainty

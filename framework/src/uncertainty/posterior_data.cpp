@@ -1,5 +1,5 @@
 // Measured replicates from a CSV table, filtered by condition columns.
-#include "granum/study/posterior_data.hpp"
+#include "granum/uncertainty/posterior_data.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -8,7 +8,7 @@
 
 #include "granum/io/csv_table.hpp"
 
-namespace granum::study {
+namespace granum::uncertainty {
 
 namespace {
 std::string trim(std::string s) {
@@ -64,4 +64,4 @@ Observation observation_from_csv(const std::string& path, const std::string& res
   return observation_from_values(y);
 }
 
-}  // namespace granum::study
+}  // namespace granum::uncertainty

@@ -4,9 +4,9 @@
 #include <utility>
 #include <vector>
 
-#include "granum/study/posterior_model.hpp"
+#include "granum/uncertainty/posterior_model.hpp"
 
-namespace granum::study {
+namespace granum::uncertainty {
 
 // Rows where every `where` column equals its value (numerically when both parse as numbers, so "90" matches
 // "90.0"), summarised as an Observation of column `response`. Throws io::CsvError at the bad cell, or
@@ -17,4 +17,4 @@ Observation observation_from_csv(const std::string& path, const std::string& res
 // "K=V,K2=V2" -> pairs (blanks trimmed). Throws std::invalid_argument naming `option` for an item without '='.
 std::vector<std::pair<std::string, std::string>> parse_assignments(const std::string& text, const std::string& option);
 
-}  // namespace granum::study
+}  // namespace granum::uncertainty

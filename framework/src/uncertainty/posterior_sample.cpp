@@ -5,10 +5,10 @@
 
 #include <fmt/format.h>
 
-#include "granum/study/posterior.hpp"
+#include "granum/uncertainty/posterior.hpp"
 #include "granum/study/random.hpp"
 
-namespace granum::study {
+namespace granum::uncertainty {
 
 double sample_quantile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
@@ -61,13 +61,13 @@ double prior_draw(const Parameter& p, std::mt19937_64& rng) {
   if (p.prior == PriorKind::Normal) {
     for (int k = 0; k < 200; ++k) {
       double u1 = 0;
-      do { u1 = uniform01(rng); } while (u1 <= 0);
-      const double z = std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * uniform01(rng));
+      do { u1 = study::uniform01(rng); } while (u1 <= 0);
+      const double z = std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * study::uniform01(rng));
       const double x = p.mean + p.sd * z;
       if (x >= p.lower && x <= p.upper) return x;
     }
   }
-  return p.lower + (p.upper - p.lower) * uniform01(rng);
+  return p.lower + (p.upper - p.lower) * study::uniform01(rng);
 }
 
 }  // namespace
@@ -148,4 +148,4 @@ PosteriorResult sample_posterior(const CalibrationProblem& problem, const Poster
   return r;
 }
 
-}  // namespace granum::study
+}  // namespace granum::uncertainty

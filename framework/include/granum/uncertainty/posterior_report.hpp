@@ -7,10 +7,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "granum/study/identifiability.hpp"
-#include "granum/study/posterior.hpp"
+#include "granum/uncertainty/identifiability.hpp"
+#include "granum/uncertainty/posterior.hpp"
 
-namespace granum::study {
+namespace granum::uncertainty {
 
 // Posterior predictive of one condition: the surrogate mean at the posterior draws plus its prediction error.
 struct ConditionPrediction {
@@ -40,4 +40,4 @@ std::string samples_csv(const CalibrationProblem& problem, const PosteriorResult
 std::string posterior_svg(const CalibrationProblem& problem, const PosteriorResult& post, const LikelihoodTerm& term,
                           const SolutionBand* band);
 
-}  // namespace granum::study
+}  // namespace granum::uncertainty

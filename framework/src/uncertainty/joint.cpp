@@ -1,5 +1,5 @@
 // Joint calibration specification (TOML) and the sequential procedure it is compared with.
-#include "granum/study/joint.hpp"
+#include "granum/uncertainty/joint.hpp"
 
 #include <filesystem>
 #include <stdexcept>
@@ -9,10 +9,10 @@
 #include "granum/config/toml.hpp"
 #include "granum/config/validate.hpp"
 #include "granum/io/json_file.hpp"
-#include "granum/study/posterior.hpp"
-#include "granum/study/posterior_data.hpp"
+#include "granum/uncertainty/posterior.hpp"
+#include "granum/uncertainty/posterior_data.hpp"
 
-namespace granum::study {
+namespace granum::uncertainty {
 
 namespace fs = std::filesystem;
 
@@ -255,4 +255,4 @@ SequentialResult sequential_estimate(const JointSpec& spec) {
   return r;
 }
 
-}  // namespace granum::study
+}  // namespace granum::uncertainty

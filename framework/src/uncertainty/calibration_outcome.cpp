@@ -1,8 +1,8 @@
-#include "study/calibration_outcome.hpp"
+#include "uncertainty/calibration_outcome.hpp"
 
 #include "study/workflow_files.hpp"
 
-namespace granum::study::detail {
+namespace granum::uncertainty::detail {
 
 CalibrationOutcome calibrate(const CalibrationProblem& pb, const PosteriorOptions& options,
                              const std::vector<CandidateExperiment>& candidates, int profile_points) {
@@ -34,4 +34,4 @@ void write_samples(const std::string& path, const CalibrationProblem& pb, const 
   out << "wrote " << path << "\n";
 }
 
-}  // namespace granum::study::detail
+}  // namespace granum::uncertainty::detail
