@@ -41,11 +41,12 @@ function(granum_module name)
   set_property(GLOBAL APPEND PROPERTY GRANUM_MODULES granum_${name})
 endfunction()
 
-# Module graph (a module may use only those it depends on):
+# Module graph (a module may use only those it depends on, and depends only on those it uses: checked by the test
+# tests/integration/module_graph.py against every #include):
 granum_module(core DEPENDS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Boost::filesystem ${CMAKE_DL_LIBS})
 granum_module(io DEPENDS granum_core)
 granum_module(geometry DEPENDS granum_core)
-granum_module(analysis DEPENDS granum_geometry granum_io)
+granum_module(analysis DEPENDS granum_core)
 granum_module(output DEPENDS granum_geometry granum_io)
 granum_module(study DEPENDS granum_io)
 granum_module(uncertainty DEPENDS granum_study)
@@ -54,7 +55,7 @@ granum_module(trace DEPENDS granum_study granum_campaign)  # campaign: the run f
 # same Eigen decompositions and matrix products (and Boost.Math's special functions) in every unit; the study module
 # as one unit took 55 % of the CPU time of its five default units (g++ 12, -O3).
 set_target_properties(granum_study granum_uncertainty granum_trace PROPERTIES UNITY_BUILD_BATCH_SIZE 0)
-granum_module(engine DEPENDS granum_geometry granum_analysis granum_output)
+granum_module(engine DEPENDS granum_geometry)
 granum_module(scenario DEPENDS granum_engine)
 granum_module(run DEPENDS granum_scenario)
 # The commit stamp of results.json: written at every build (only when it changes), outside the unity batches so

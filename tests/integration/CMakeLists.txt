@@ -84,6 +84,11 @@ add_test(NAME "integration: no tracked file points outside the repository"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/standalone.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties("integration: no tracked file points outside the repository" PROPERTIES LABELS "integration")
 
+# The module graph declared in framework/CMakeLists.txt is the one the includes make.
+add_test(NAME "integration: the declared module graph is the code's"
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/module_graph.py ${CMAKE_SOURCE_DIR})
+set_tests_properties("integration: the declared module graph is the code's" PROPERTIES LABELS "integration")
+
 # Every shipped example scenario validates and builds (granum check).
 add_test(NAME "integration: every example scenario passes granum check"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/example_scenarios.sh $<TARGET_FILE:granum_cli> ${CMAKE_SOURCE_DIR})

@@ -7,11 +7,11 @@
 
 #include "granum/core/types.hpp"
 #include "granum/export.hpp"
-#include "granum/geometry/shape_template.hpp"
+#include "granum/api/body_template.hpp"
 
 namespace granum {
 
-// ShapeTemplate (granum/geometry/shape_template.hpp): a generator fills offsets and radii in any frame; the core
+// ShapeTemplate (granum/api/body_template.hpp): a generator fills offsets and radii in any frame; the core
 // recentres them on the COM and principal axes and fills mass_properties.
 struct ShapeClass {
   std::string label;          // e.g. "6.50x3.50 mm"
