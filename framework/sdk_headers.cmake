@@ -4,12 +4,13 @@
 # headers of this list (checked at build time by the target granum_sdk_closed).
 set(GRANUM_SDK_HEADERS
   # the plugin entry point, the parameter schema, errors and the ABI stamp
-  granum/plugin.hpp granum/params.hpp granum/diagnostics.hpp granum/abi.hpp granum/export.hpp
+  granum/plugin.hpp granum/params.hpp granum/settings_schema.hpp granum/diagnostics.hpp granum/abi.hpp
+  granum/export.hpp
   granum/config/toml.hpp granum/core/types.hpp granum/core/byte_stream.hpp granum/core/atomic_file.hpp
   # the interfaces a plugin implements and the engine's view of the state
-  granum/api/contact_model.hpp granum/api/inserter.hpp granum/api/integrator.hpp granum/api/materials.hpp
-  granum/api/motion.hpp granum/api/observer.hpp granum/api/shape_generator.hpp granum/api/sim_view.hpp
-  granum/api/state.hpp granum/api/wall.hpp
+  granum/api/body_template.hpp granum/api/contact_model.hpp granum/api/inserter.hpp granum/api/integrator.hpp
+  granum/api/materials.hpp granum/api/motion.hpp granum/api/observer.hpp granum/api/shape_generator.hpp
+  granum/api/sim_view.hpp granum/api/state.hpp granum/api/wall.hpp
   # the toolkit for contact laws (the batch loop, SIMD lanes, mixing rules) and integrators (rigid rotation)
   granum/kernels/batched_contact_model.hpp granum/kernels/lanes.hpp granum/kernels/mixing.hpp
   granum/kernels/rigid_rotation.hpp

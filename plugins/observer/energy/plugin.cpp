@@ -8,18 +8,37 @@
 #include <memory>
 
 #include "granum/plugin.hpp"
+#include "granum/settings_schema.hpp"
 #include "granum/plugin_helpers/csv_series.hpp"
 
 namespace {
 
 using namespace granum;
 
+struct Settings {
+  Real interval = 0.01;
+  std::string file;
+  Real average_from = 0;
+};
+
+// Each parameter declared once, bound to the field it fills.
+const SettingsSchema<Settings>& settings_schema() {
+  static const auto s =
+      SettingsSchema<Settings>()
+          .field(&Settings::interval, ParamSpec::real("interval", "s", "Simulated time between rows").positive().def(0.01))
+          .field(&Settings::file, ParamSpec::string("file", "CSV file name in the run folder").def("energy.csv"))
+          .field(&Settings::average_from,
+                 ParamSpec::real("average_from", "s", "coordination_number_mean averages rows from this run time on")
+                     .non_negative()
+                     .def(0.0));
+  return s;
+}
+
 class EnergyObserver final : public Observer {
  public:
-  EnergyObserver(const ParamTable& p, const BuildContext& ctx) : name_(ctx.name), log_(ctx.log) {
-    interval_ = p.real("interval");
-    csv_.set_file(p.string("file"));
-    average_from_ = p.real("average_from");
+  EnergyObserver(const Settings& s, const BuildContext& ctx)
+      : name_(ctx.name), log_(ctx.log), interval_(s.interval), average_from_(s.average_from) {
+    csv_.set_file(s.file);
   }
   long long every(Real dt) const override { return std::max<long long>(1, std::llround(interval_ / dt)); }
   void on_start(const SimView& v) override {
@@ -82,19 +101,14 @@ class EnergyObserver final : public Observer {
 };
 
 std::unique_ptr<Observer> make(const ParamTable& p, const BuildContext& ctx) {
-  return std::make_unique<EnergyObserver>(p, ctx);
+  return std::make_unique<EnergyObserver>(settings_schema().read(p), ctx);
 }
 
 void register_all(Registrar& r) {
   r.add_observer("energy", &make,
                  "CSV of kinetic (translational, rotational) and elastic energy, contact counts and coordination "
                  "number over time",
-                 {
-                     ParamSpec::real("interval", "s", "Simulated time between rows").positive().def(ParamValue(Real(0.01))),
-                     ParamSpec::string("file", "CSV file name in the run folder").def("energy.csv"),
-                     ParamSpec::real("average_from", "s", "coordination_number_mean averages rows from this run time on")
-                         .non_negative().def(ParamValue(Real(0.0))),
-                 });
+                 settings_schema().specs());
 }
 
 }  // namespace
