@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "trace/decision.hpp"
 #include "trace/robust_internal.hpp"
 
 namespace granum::trace::detail {
@@ -25,12 +26,14 @@ Acceptance accept_candidate(const CandidateResult& best, const AcceptanceContext
   const TraceOptions& o = x.o;
   Acceptance a;
   const std::string& name = best.candidate.name;
-  if (!(best.p_holm < o.alpha) || !(best.delta_bic < 0)) {
-    a.refusal = fmt::format("{} does not explain the residual (p = {:.3g}, adjusted over {} {} {:.3g}, delta BIC = "
-                            "{:.3g})", name, best.p_value, x.family.size(), x.family.size() == 1 ? "hypothesis" : "hypotheses",
-                            best.p_holm, best.delta_bic);
-    return a;
-  }
+  GateEvidence e;
+  e.name = name;
+  e.p_value = best.p_value;
+  e.p_adjusted = best.p_holm;
+  e.family = x.family.size();
+  e.delta_bic = best.delta_bic;
+  a.refusal = evidence_refusal(e, o.alpha);
+  if (!a.refusal.empty()) return a;
   if (best.candidate.kind == CandidateKind::Transform && std::isfinite(best.candidate.named_value) &&
       !best.named_value_in_ci) {
     // The family fits, but far from the transform the name states (e.g. "log" with lambda-hat = 2.9): the named
@@ -40,22 +43,16 @@ Acceptance accept_candidate(const CandidateResult& best, const AcceptanceContext
                             best.strength, best.ci_low, best.ci_high, best.candidate.named_value, name);
     return a;
   }
-  if (is_confounded(best, o)) {
-    a.confounded = true;
-    const Confounding sep = separating_run(best, x.m, x.d);
-    a.refusal = fmt::format("{} explains the residual (p = {:.3g}) but is confounded with the declared model: {}",
-                            name, best.p_value, sep.advice);
-    return a;
-  }
-  const double loo = o.loo_interpolated ? best.loo_rmse_interpolated : best.loo_rmse;
-  const double loo_before = o.loo_interpolated ? x.loo_before_interpolated : x.loo_before;
-  if (!(loo < loo_before)) {
-    a.refusal = fmt::format("{} fits better in-sample (p = {:.3g}) but does not improve the leave-one-condition-out "
-                            "RMSE{} ({:.4g} vs {:.4g}{})", name, best.p_value,
-                            o.loo_interpolated ? " of the interpolated conditions" : "", loo, loo_before,
-                            best.loo_estimable ? "" : ": not estimable with some condition left out");
-    return a;
-  }
+  a.confounded = is_confounded(best, o);
+  if (a.confounded) e.confounded = separating_run(best, x.m, x.d).advice;
+  // Candidates these data cannot tell apart are added with the attribution marked not unique (trace.cpp), so
+  // the surrogate trace names no rival here.
+  e.loo = o.loo_interpolated ? best.loo_rmse_interpolated : best.loo_rmse;
+  e.loo_before = o.loo_interpolated ? x.loo_before_interpolated : x.loo_before;
+  e.loo_estimable = best.loo_estimable;
+  e.loo_scope = o.loo_interpolated ? " of the interpolated conditions" : "";
+  a.refusal = attribution_refusal(e);
+  if (!a.refusal.empty()) return a;
   if (o.influence_check) {
     a.influence = influence_check(best, x.m, x.d, o, x.family);
     a.steps.push_back("4a. " + a.influence.message);

@@ -3,8 +3,9 @@
 //   2. calibrate the declared parameters on the linearised model; residual vs measurement + simulation noise;
 //   3. per candidate: projected signature, match, joint refit, nested test, BIC/AIC, LOO, confounding, pairs that
 //      these conditions cannot tell apart (and the condition that would);
-//   4. add the best candidate only if it is significant after Holm, lowers BIC, is not ambiguous and lowers the
-//      leave-one-condition-out error; then confirm before and after by running the calibrated scenarios.
+//   4. the candidates in BIC order through the gates both traces apply (decision.hpp: significant after Holm with a
+//      lower BIC, not confounded, not ambiguous, a lower leave-one-condition-out error), then the strength's range:
+//      the first that passes is added; then confirm before and after by running the calibrated scenarios.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -14,6 +15,7 @@
 
 #include "granum/diagnostics.hpp"
 #include "granum/study/distributions.hpp"
+#include "trace/decision.hpp"
 #include "trace/robust_internal.hpp"
 #include "trace/sim_runs.hpp"
 
@@ -237,53 +239,73 @@ std::vector<SimPair> collinear_pairs(const SimTraceSpec& spec, const Problem& p,
   return out;
 }
 
-// Step 4: which candidate, if any, is added (sets res.decision, and res.added with its strength when one is).
+// Step 4: which candidate, if any, is added (sets res.decision, and res.added with its strength when one is): the
+// evaluated candidates by BIC, each through the gates both traces apply (decision.hpp); the first that passes them
+// is added.
 void decide(const SimTraceSpec& spec, const std::vector<SimCandidateResult>& cand, SimTraceResult& res) {
-  const std::size_t K = cand.size();
-  auto eligible = [&](const SimCandidateResult& r) {
+  std::vector<std::size_t> order;
+  for (std::size_t j = 0; j < cand.size(); ++j)
+    if (cand[j].evaluated) order.push_back(j);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return cand[a].delta_bic < cand[b].delta_bic; });
+  auto has_evidence = [&](const SimCandidateResult& r) {
     return r.evaluated && r.status == "ok" && r.p_holm < spec.alpha && r.delta_bic < 0;
   };
-  std::optional<std::size_t> best;
-  for (std::size_t j = 0; j < K; ++j)
-    if (eligible(cand[j]) && (!best || cand[j].delta_bic < cand[*best].delta_bic)) best = j;
-
-  const auto& lof = res.residual_before_linearised;
-  if (!lof.testable) {
-    res.decision = "Residual not testable (" + lof.message + "): nothing added.";
-  } else if (!lof.significant) {
-    res.decision = fmt::format("The residual is within measurement and simulation noise (lack of fit F = {:.3g}, "
-                               "p = {:.3g}): nothing added.", lof.f, lof.p_value);
-  } else if (!best) {
-    res.decision = fmt::format("Significant residual (p = {:.3g}) but no candidate explains it (none significant "
-                               "after Holm with a lower BIC and not confounded): nothing added.", lof.p_value);
-  } else {
-    const auto& b = cand[*best];
-    // A rival these conditions cannot tell apart, and which explains the residual as well (eligible too): their
-    // BIC difference is noise, not evidence, so neither is attributed.
-    std::string rival;
+  auto evidence_of = [&](const SimCandidateResult& b) {
+    detail::GateEvidence e;
+    e.name = b.name;
+    e.p_value = b.p_value;
+    e.p_adjusted = b.p_holm;
+    e.family = order.size();
+    e.delta_bic = b.delta_bic;
+    if (b.vif >= spec.vif_limit)
+      e.confounded = fmt::format("its signature is that of declared parameter {} (VIF {:.3g})", b.closest_parameter, b.vif);
+    // A rival these conditions cannot tell apart, and which explains the residual as well: their BIC difference is
+    // noise, not evidence, so neither is attributed.
     for (const auto& pr : res.not_separable) {
       const std::string other = pr.a == b.name ? pr.b : (pr.b == b.name ? pr.a : "");
       if (other.empty()) continue;
       for (const auto& r : cand)
-        if (r.name == other && eligible(r)) rival = other + " (" + pr.advice + ")";
+        if (r.name == other && has_evidence(r)) e.rival = other + " (" + pr.advice + ")";
     }
-    if (!rival.empty()) {
-      res.decision = fmt::format("Significant residual (p = {:.3g}); {} fits it but cannot be told apart from {}. "
-                                 "Nothing added.", lof.p_value, b.name, rival);
-    } else if (!b.loo_estimable || !res.error_before_linearised.loo_estimable ||
-               !(b.loo_rmse < res.error_before_linearised.loo_rmse)) {
-      res.decision = fmt::format("Significant residual (p = {:.3g}); {} fits it in sample but does not lower the "
-                                 "leave-one-condition-out error ({:.4g} vs {:.4g}): nothing added.",
-                                 lof.p_value, b.name, b.loo_rmse, res.error_before_linearised.loo_rmse);
-    } else {
-      res.added = b.name;
-      res.added_is_switch = b.is_switch;
-      res.added_strength = b.is_switch ? 1.0 : b.strength;
-      res.added_ci_low = b.ci_low;
-      res.added_ci_high = b.ci_high;
-      res.theta_after = b.parameters;
-    }
+    const bool before_estimable = res.error_before_linearised.loo_estimable;
+    e.loo = b.loo_estimable && before_estimable ? b.loo_rmse : NAN;
+    e.loo_before = res.error_before_linearised.loo_rmse;
+    e.loo_estimable = b.loo_estimable && before_estimable;
+    return e;
+  };
+
+  const auto& lof = res.residual_before_linearised;
+  if (!lof.testable) {
+    res.decision = "Residual not testable (" + lof.message + "): nothing added.";
+    return;
   }
+  if (!lof.significant) {
+    res.decision = fmt::format("The residual is within measurement and simulation noise (lack of fit F = {:.3g}, "
+                               "p = {:.3g}): nothing added.", lof.f, lof.p_value);
+    return;
+  }
+  const detail::Decision d = detail::first_accepted(order.size(), [&](std::size_t i) {
+    const SimCandidateResult& c = cand[order[i]];
+    const detail::GateEvidence e = evidence_of(c);
+    std::string why = detail::evidence_refusal(e, spec.alpha);
+    if (why.empty()) why = detail::attribution_refusal(e);
+    // The back end's own check: a strength held at its physical bound, or an alternative whose share of its
+    // effect excludes 1 (set when the candidate was evaluated).
+    if (why.empty() && c.status != "ok") why = c.name + ": " + c.status;
+    return why;
+  });
+  if (!d.chosen) {
+    res.decision = detail::nothing_added(fmt::format("Significant residual (p = {:.3g})", lof.p_value), d);
+    return;
+  }
+  const auto& b = cand[order[*d.chosen]];
+  res.added = b.name;
+  res.added_is_switch = b.is_switch;
+  res.added_strength = b.is_switch ? 1.0 : b.strength;
+  res.added_ci_low = b.ci_low;
+  res.added_ci_high = b.ci_high;
+  res.theta_after = b.parameters;
 }
 
 // Step 5: the calibrated scenario run again before, and after with the added effect (clamped to the ranges).

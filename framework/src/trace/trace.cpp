@@ -13,6 +13,7 @@
 
 #include "granum/core/types.hpp"
 #include "granum/study/distributions.hpp"
+#include "trace/decision.hpp"
 #include "trace/robust_internal.hpp"
 
 namespace granum::trace {
@@ -328,7 +329,7 @@ TraceResult run_trace(const TraceData& data, const SurrogateModel& m, const std:
     R.steps.push_back("4. " + R.decision);
     return finish(f0, fit0, false);
   };
-  if (rank == 0) return stop(residual_text + " and no candidate could be evaluated; nothing was added.");
+  if (rank == 0) return stop(nothing_added(residual_text, {}));
   const std::vector<OutlyingCondition> declared_outlying =
       o.condition_outliers ? outlying_conditions(f0, fit0, d, R.heteroscedasticity.weights, o.alpha)
                            : std::vector<OutlyingCondition>{};
@@ -342,19 +343,17 @@ TraceResult run_trace(const TraceData& data, const SurrogateModel& m, const std:
   }();
   const AcceptanceContext context{m, d, o, family, R.error_before.loo_rmse, rmse_over(d, d.y - loo0, interpolated),
                                   R.heteroscedasticity.weights, declared_outlying, suspects, interpolated, typical_n};
+  // The ranked candidates are the evaluated ones, in front (the sort above).
   std::optional<Acceptance> chosen;
-  std::size_t chosen_index = 0;
   int refused = 0;
-  for (std::size_t i = 0; i < R.candidates.size() && !chosen; ++i) {
+  const Decision decision = first_accepted(static_cast<std::size_t>(rank), [&](std::size_t i) {
     CandidateResult& c = R.candidates[i];
-    if (!c.evaluated) continue;
     Acceptance acc = accept_candidate(c, context);
     c.tried = true;
     for (const auto& step : acc.steps) R.steps.push_back(step);
     if (acc.accepted) {
       chosen = std::move(acc);
-      chosen_index = i;
-      break;
+      return std::string();
     }
     c.refusal = acc.refusal;
     if (acc.refused_for) suspects.push_back(acc.refused_for->condition);
@@ -365,14 +364,10 @@ TraceResult run_trace(const TraceData& data, const SurrogateModel& m, const std:
       refused_for = acc.refused_for;
       if (acc.confounded) R.attribution = "confounded";
     }
-  }
-  if (!chosen) {
-    const CandidateResult& first = R.candidates.front();
-    std::string others;
-    if (refused > 1) others = fmt::format(" The other {} candidate(s) were tried in rank order and refused too.", refused - 1);
-    return stop(fmt::format("{}, but no candidate passes every check: {}. Nothing was added.{}", residual_text,
-                            first.refusal, others));
-  }
+    return acc.refusal.empty() ? std::string("refused") : acc.refusal;  // every refusal says why; never ""
+  });
+  if (!decision.chosen) return stop(nothing_added(residual_text, decision));
+  const std::size_t chosen_index = *decision.chosen;
   const CandidateResult& best = R.candidates[chosen_index];
   R.influence = chosen->influence;
   R.condition_check = chosen->condition_check;
