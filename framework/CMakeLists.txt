@@ -31,10 +31,31 @@ function(granum_module name)
     file(WRITE "${stub}" "// module ${name}\n")
   endif()
   add_library(granum_${name} STATIC ${srcs} ${stub})
-  target_include_directories(granum_${name} PUBLIC
-    $<BUILD_INTERFACE:${GRANUM_INCLUDE_DIR}>
-    $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
-    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  # The module's own include root: links to its header folders alone (granum/<name>/; the core's also the top-level
+  # headers, api/, config/, registry/ and the generated version.hpp; the engine's kernels/). It reaches the modules
+  # that link this one, and this one sees its dependencies' roots through them: a module that includes a header of
+  # a module it does not depend on fails to compile. Remade at each configure.
+  set(root "${CMAKE_CURRENT_BINARY_DIR}/module_include/${name}")
+  file(REMOVE_RECURSE "${root}")
+  file(MAKE_DIRECTORY "${root}/granum")
+  set(owned ${name})
+  if(name STREQUAL "core")
+    list(APPEND owned api config registry)
+    file(GLOB top_headers "${GRANUM_INCLUDE_DIR}/granum/*.hpp")
+    foreach(h ${top_headers} "${CMAKE_CURRENT_BINARY_DIR}/include/granum/version.hpp")
+      get_filename_component(f "${h}" NAME)
+      file(CREATE_LINK "${h}" "${root}/granum/${f}" SYMBOLIC)
+    endforeach()
+  elseif(name STREQUAL "engine")
+    list(APPEND owned kernels)
+  endif()
+  foreach(d ${owned})
+    if(IS_DIRECTORY "${GRANUM_INCLUDE_DIR}/granum/${d}")
+      file(CREATE_LINK "${GRANUM_INCLUDE_DIR}/granum/${d}" "${root}/granum/${d}" SYMBOLIC)
+    endif()
+  endforeach()
+  target_include_directories(granum_${name} PUBLIC $<BUILD_INTERFACE:${root}>
+                             PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(granum_${name} PUBLIC Eigen3::Eigen fmt::fmt spdlog::spdlog ${M_DEPENDS}
                                         PRIVATE $<BUILD_INTERFACE:granum_warnings>)
   target_compile_definitions(granum_${name} PUBLIC GRANUM_BUILDING_CORE)

@@ -5,7 +5,8 @@ Reads the modules and their DEPENDS from framework/CMakeLists.txt (granum_module
 "granum/..." of each module's sources (framework/src/MODULE/) and public headers (framework/include/granum/MODULE/;
 the core also owns the top-level headers and api/, config/, registry/; the engine owns kernels/). Fails when a
 module includes a header of a module it does not depend on (directly or through its dependencies), or declares a
-dependency it needs for nothing: neither a header of that module nor one reachable only through it.
+dependency it needs for nothing: neither a header of that module nor one reachable only through it, or when a
+module includes another module's private headers (framework/src/OTHER/...).
     module_graph.py REPOSITORY_ROOT
 """
 import re,glob,os,sys
@@ -39,6 +40,14 @@ def closure(m,seen=None):
         if d not in seen: seen.add(d); closure(d,seen)
     return seen
 bad=0
+# A module's private headers (framework/src/MODULE/*.hpp) are its own: no other module includes them.
+private=re.compile(r'#include\s+"([a-z_]+)/[^"]+\.hpp"')
+srcdirs={d for d in os.listdir(f'{root}/framework/src') if os.path.isdir(f'{root}/framework/src/{d}')}
+for m in decl:
+    for f in glob.glob(f'{root}/framework/src/{m}/**/*.[ch]pp',recursive=True):
+        for x in private.finditer(open(f).read()):
+            if x.group(1) in srcdirs and x.group(1) != m:
+                print(f'{m} includes a private header of {x.group(1)}: {f.replace(root + "/", "")}: {x.group(0)}'); bad+=1
 for m in decl:
     c=closure(m)
     for t in sorted(uses[m]-c):

@@ -1,6 +1,8 @@
+// The calibration outcome the posterior and joint workflows share: sample, identifiability, predictions and
+// their report, JSON and samples CSV.
 #include "uncertainty/calibration_outcome.hpp"
 
-#include "study/workflow_files.hpp"
+#include "granum/core/atomic_file.hpp"
 
 namespace granum::uncertainty::detail {
 

@@ -4,11 +4,11 @@
 
 #include <fmt/format.h>
 
+#include "granum/core/atomic_file.hpp"
 #include "granum/uncertainty/joint.hpp"
 #include "granum/uncertainty/posterior_report.hpp"
 #include "granum/uncertainty/posterior_workflow.hpp"
 #include "uncertainty/calibration_outcome.hpp"
-#include "study/workflow_files.hpp"
 
 namespace granum::uncertainty {
 

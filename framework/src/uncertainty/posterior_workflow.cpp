@@ -7,12 +7,12 @@
 
 #include <fmt/format.h>
 
+#include "granum/core/atomic_file.hpp"
 #include "granum/io/json_file.hpp"
 #include "granum/uncertainty/posterior_data.hpp"
 #include "granum/uncertainty/posterior_report.hpp"
 #include "granum/uncertainty/posterior_workflow.hpp"
 #include "uncertainty/calibration_outcome.hpp"
-#include "study/workflow_files.hpp"
 
 namespace granum::uncertainty {
 
