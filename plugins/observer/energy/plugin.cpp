@@ -8,8 +8,8 @@
 #include <memory>
 
 #include "granum/plugin.hpp"
-#include "granum/settings_schema.hpp"
 #include "granum/plugin_helpers/csv_series.hpp"
+#include "granum/settings_schema.hpp"
 
 namespace {
 

@@ -13,21 +13,38 @@
 
 #include "granum/output/vtk_writer.hpp"
 #include "granum/plugin.hpp"
+#include "granum/settings_schema.hpp"
 
 namespace {
 
 using namespace granum;
 namespace fs = std::filesystem;
 
+struct Settings {
+  Real interval = 0.1;
+  std::string directory, pvd;
+  bool walls = true, contacts = false;
+};
+
+// Each parameter declared once, bound to the field it fills.
+const SettingsSchema<Settings>& settings_schema() {
+  static const auto s =
+      SettingsSchema<Settings>()
+          .field(&Settings::interval, ParamSpec::real("interval", "s", "Simulated time between frames").positive().def(0.1))
+          .field(&Settings::directory, ParamSpec::string("directory", "Folder for the frames, inside the run folder").def("vtk"))
+          .field(&Settings::pvd, ParamSpec::string("pvd", "Name of the time-series file in the run folder").def("simulation.pvd"))
+          .field(&Settings::walls, ParamSpec::boolean("walls", "Also write the wall meshes").def(true))
+          .field(&Settings::contacts,
+                 ParamSpec::boolean("contacts", "Also write the contact network (force chains): a line per contact")
+                     .def(false));
+  return s;
+}
+
 class VtkObserver final : public Observer {
  public:
-  VtkObserver(const ParamTable& p, const BuildContext& ctx) : name_(ctx.name), log_(ctx.log) {
-    interval_ = p.real("interval");
-    dir_ = p.string("directory");
-    walls_ = p.boolean("walls");
-    pvd_name_ = p.string("pvd");
-    contacts_ = p.boolean("contacts");
-  }
+  VtkObserver(const Settings& s, const BuildContext& ctx)
+      : name_(ctx.name), log_(ctx.log), interval_(s.interval), dir_(s.directory), pvd_name_(s.pvd), walls_(s.walls),
+        contacts_(s.contacts) {}
   long long every(Real dt) const override { return std::max<long long>(1, std::llround(interval_ / dt)); }
   void on_start(const SimView& v) override {
     if (v.output_dir.empty()) return;
@@ -155,7 +172,7 @@ class VtkObserver final : public Observer {
 };
 
 std::unique_ptr<Observer> make(const ParamTable& p, const BuildContext& ctx) {
-  return std::make_unique<VtkObserver>(p, ctx);
+  return std::make_unique<VtkObserver>(settings_schema().read(p), ctx);
 }
 
 void register_all(Registrar& r) {
@@ -163,14 +180,7 @@ void register_all(Registrar& r) {
                  "ParaView output: spheres (.vtu: radius, body_id, velocity, angular_velocity, contact_count, "
                  "orientation, material, force), the contact network (.vtp lines, optional) and wall meshes (.vtp, "
                  "cell array part) every `interval`, with a .pvd time series",
-                 {
-                     ParamSpec::real("interval", "s", "Simulated time between frames").positive().def(ParamValue(Real(0.1))),
-                     ParamSpec::string("directory", "Folder for the frames, inside the run folder").def("vtk"),
-                     ParamSpec::string("pvd", "Name of the time-series file in the run folder").def("simulation.pvd"),
-                     ParamSpec::boolean("walls", "Also write the wall meshes").def(ParamValue(true)),
-                     ParamSpec::boolean("contacts", "Also write the contact network (force chains): a line per contact")
-                         .def(ParamValue(false)),
-                 });
+                 settings_schema().specs());
 }
 
 }  // namespace

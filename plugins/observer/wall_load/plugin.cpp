@@ -11,9 +11,11 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <optional>
 
 #include "granum/plugin.hpp"
 #include "granum/plugin_helpers/csv_series.hpp"
+#include "granum/settings_schema.hpp"
 
 namespace {
 
@@ -24,14 +26,35 @@ struct Load {
   long long contacts = 0;
 };
 
+struct Settings {
+  Real interval = 0.01;
+  std::string file;
+  std::optional<std::vector<std::string>> walls;
+  Real average_from = 0;
+};
+
+// Each parameter declared once, bound to the field it fills.
+const SettingsSchema<Settings>& settings_schema() {
+  static const auto s =
+      SettingsSchema<Settings>()
+          .field(&Settings::interval, ParamSpec::real("interval", "s", "Simulated time between rows").positive().def(0.01))
+          .field(&Settings::file, ParamSpec::string("file", "CSV file name in the run folder").def("wall_load.csv"))
+          .field(&Settings::walls, ParamSpec::string_list("walls", "Walls to report (default: all)").opt())
+          .field(&Settings::average_from,
+                 ParamSpec::real("average_from", "s",
+                                 "The means average rows from this run time on (never during the pour)")
+                     .non_negative()
+                     .def(0.0));
+  return s;
+}
+
 class WallLoadObserver final : public Observer {
  public:
-  WallLoadObserver(const ParamTable& p, const BuildContext& ctx) : where_(p.where("walls")), key_(p.key_path("walls")) {
-    interval_ = p.real("interval");
-    csv_.set_file(p.string("file"));
-    average_from_ = p.real("average_from");
-    if (p.has("walls")) names_ = p.string_list("walls");
-    (void)ctx;
+  // The table gives where `walls` was written, for the error naming a wall the scenario does not have.
+  WallLoadObserver(const Settings& s, const ParamTable& p)
+      : where_(p.where("walls")), key_(p.key_path("walls")), interval_(s.interval), average_from_(s.average_from) {
+    csv_.set_file(s.file);
+    if (s.walls) names_ = *s.walls;
   }
   long long every(Real dt) const override { return std::max<long long>(1, std::llround(interval_ / dt)); }
   void on_start(const SimView& v) override {
@@ -150,7 +173,8 @@ class WallLoadObserver final : public Observer {
 };
 
 std::unique_ptr<Observer> make(const ParamTable& p, const BuildContext& ctx) {
-  return std::make_unique<WallLoadObserver>(p, ctx);
+  (void)ctx;
+  return std::make_unique<WallLoadObserver>(settings_schema().read(p), p);
 }
 
 void register_all(Registrar& r) {
@@ -158,13 +182,7 @@ void register_all(Registrar& r) {
       "wall_load", &make,
       "CSV of the force and moment the bed puts on each wall, the drive torque and power that keep it moving, and the "
       "moment of the bed's weight about the wall's axis; means after the pour as results",
-      {
-          ParamSpec::real("interval", "s", "Simulated time between rows").positive().def(ParamValue(Real(0.01))),
-          ParamSpec::string("file", "CSV file name in the run folder").def("wall_load.csv"),
-          ParamSpec::string_list("walls", "Walls to report (default: all)").opt(),
-          ParamSpec::real("average_from", "s", "The means average rows from this run time on (never during the pour)")
-              .non_negative().def(ParamValue(Real(0.0))),
-      });
+      settings_schema().specs());
 }
 
 }  // namespace
