@@ -32,7 +32,9 @@ LinearFit fit_linear_rows(const Eigen::MatrixXd& x_all, const Eigen::VectorXd& z
   Eigen::MatrixXd x(n, p);
   Eigen::VectorXd z(n);
   for (long i = 0; i < n; ++i) {
-    x.row(i) = x_all.row(rows[static_cast<std::size_t>(i)]);
+    // A matrix without columns has no data to take a row of (Eigen's block of it points at null): the fit of no
+    // columns is z itself.
+    if (p > 0) x.row(i) = x_all.row(rows[static_cast<std::size_t>(i)]);
     z(i) = z_all(rows[static_cast<std::size_t>(i)]);
   }
   LinearFit f;
