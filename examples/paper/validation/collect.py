@@ -5,6 +5,9 @@ drum over A, B; Table 8 for the tilted one over D, E: the mean of its four colum
 and the wall time of each run.
 
   collect.py RUNS_DIR [RUNS_DIR ...]     (each a run folder of run_point.sh)
+
+A row of the existing validation.csv whose run is not among the folders given is kept as it is (its run folder
+may be gone: beds and checkpoints do not outlive the machine they ran on); a folder given replaces its row.
 """
 import csv, json, math, os, subprocess, sys
 
@@ -20,6 +23,20 @@ def by_point(file, x, y):
 t7 = by_point("table7_ccd_particle_particle.csv", "A", "B")
 t8 = by_point("table8_ccd_particle_material.csv", "D", "E")
 T975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571}
+def typed(r):
+    """A row read back from validation.csv, with the types the rows computed here have."""
+    out = {}
+    for k, v in r.items():
+        if k in ("commit", "run"): out[k] = v
+        elif k == "restarted": out[k] = v == "True"
+        elif v == "": out[k] = None
+        elif k in ("samples", "edem_runs", "wall_s", "threads"): out[k] = int(float(v))
+        else: out[k] = float(v)
+    return out
+previous = []
+csv_path = os.path.join(here, "validation.csv")
+if os.path.exists(csv_path):
+    previous = [typed(r) for r in csv.DictReader(open(csv_path))]
 rows = []
 for run in sys.argv[1:]:
     res = json.load(open(os.path.join(run, "results.json")))
@@ -55,7 +72,9 @@ for run in sys.argv[1:]:
                  # a run resumed from a checkpoint times only its last part: the wall time of the whole is unknown
                  "restarted": "restarted_from" in res,
                  "commit": res["provenance"]["git_commit"], "run": os.path.basename(os.path.normpath(run))})
-with open(os.path.join(here, "validation.csv"), "w", newline="") as f:
+given = {r["run"]: r for r in rows}
+rows = [given.pop(r["run"], r) for r in previous] + list(given.values())
+with open(csv_path, "w", newline="") as f:
     w = csv.DictWriter(f, fieldnames=list(rows[0].keys())); w.writeheader(); w.writerows(rows)
 lines = ["| drum | A | B | D | E | wheat G (Pa) | Granum AOR (°), 95 % interval of its 4 pictures | EDEM (°), Table 7 at 90°, 8 at 45°: mean [range of its drums] | Granum − EDEM (°) | steady after (s) | simulated (s) | wall (s, threads) |",
          "|---|---|---|---|---|---|---|---|---|---|---|---|"]
