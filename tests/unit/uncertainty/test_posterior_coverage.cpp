@@ -3,7 +3,7 @@
 // surfaces fitted to noisy 13-run CCDs of known quadratic truths (so the surrogates carry their own prediction
 // error), five measured replicates of each response at the true point, then the MCMC posterior. Two noise
 // levels a factor 20 apart (design and measurement noise scaled together).
-// Run alone with:  test_study "[coverage]"
+// Run alone with:  test_uncertainty "[coverage]"
 #include <catch2/catch.hpp>
 
 #include "reduced_size.hpp"
