@@ -13,30 +13,74 @@
 #include "granum/analysis/mass_check.hpp"
 #include "granum/core/atomic_file.hpp"
 #include "granum/plugin.hpp"
+#include "granum/settings_schema.hpp"
 
 namespace {
 
 using namespace granum;
 
+struct Settings {
+  std::optional<std::string> wall;
+  Vec3 base_centre = Vec3::Zero(), axis = Vec3::UnitZ();
+  std::optional<Real> inner_radius, height, measured_mass, measured_bulk_density, tolerance;
+  int resolution = 24;
+};
+
+// Each parameter declared once, bound to the field it fills.
+const SettingsSchema<Settings>& settings_schema() {
+  static const auto s =
+      SettingsSchema<Settings>()
+          .field(&Settings::wall, ParamSpec::string("wall", "Take base centre and axis (and radius, unless given) from "
+                                                    "this wall's frame").opt().names_a("walls"))
+          .field(&Settings::base_centre,
+                 ParamSpec::vec3("base_centre", "m", "Centre of the vessel's inner bottom").def(Vec3(0, 0, 0)))
+          .field(&Settings::axis, ParamSpec::vec3("axis", "", "Vessel axis, bottom to top").def(Vec3(0, 0, 1)))
+          .field(&Settings::inner_radius,
+                 ParamSpec::real("inner_radius", "m", "Inner radius (default 0.0475, the paper's vessel; or the wall's)")
+                     .positive()
+                     .opt())
+          .field(&Settings::height,
+                 ParamSpec::real("height", "m", "Height counted, bottom to rim plane (default 0.045, the paper's vessel)")
+                     .positive()
+                     .opt())
+          .field(&Settings::measured_mass,
+                 ParamSpec::real("measured_mass", "kg", "Measured mass of the filled vessel").positive().opt())
+          .field(&Settings::measured_bulk_density,
+                 ParamSpec::real("measured_bulk_density", "kg/m^3",
+                                 "Measured bulk density (measured mass = this x vessel volume)")
+                     .positive()
+                     .opt())
+          .field(&Settings::tolerance,
+                 ParamSpec::real("tolerance", "", "Largest accepted |relative error| of the mass; larger fails the run")
+                     .positive()
+                     .opt())
+          .field(&Settings::resolution,
+                 ParamSpec::integer("resolution", "Grid cells per smallest radius for bodies cut by the vessel boundary")
+                     .range(2, 1000)
+                     .def(24));
+  return s;
+}
+
 class MassCheckObserver final : public Observer {
  public:
-  MassCheckObserver(const ParamTable& p, const BuildContext& ctx) : name_(ctx.name), log_(ctx.log) {
-    if (p.has("wall")) wall_ = p.string("wall");
-    vessel_.base_centre = p.vec3("base_centre");
-    vessel_.axis = p.vec3("axis");
+  // The table gives the positions of the keys the cross-checks below refuse.
+  MassCheckObserver(const Settings& s, const ParamTable& p, const BuildContext& ctx)
+      : name_(ctx.name), log_(ctx.log) {
+    if (s.wall) wall_ = *s.wall;
+    vessel_.base_centre = s.base_centre;
+    vessel_.axis = s.axis;
     if (!(vessel_.axis.norm() > 0)) p.fail("axis", "the vessel axis must not be zero");
     vessel_.axis.normalize();
-    if (p.has("inner_radius")) radius_ = p.real("inner_radius");
-    if (p.has("height")) height_ = p.real("height");
-    if (p.has("measured_mass") && p.has("measured_bulk_density"))
+    if (s.inner_radius) radius_ = *s.inner_radius;
+    if (s.height) height_ = *s.height;
+    if (s.measured_mass && s.measured_bulk_density)
       p.fail("measured_bulk_density", "give measured_mass or measured_bulk_density, not both");
-    if (p.has("measured_mass")) measured_mass_ = p.real("measured_mass");
-    if (p.has("measured_bulk_density")) measured_density_ = p.real("measured_bulk_density");
-    if (p.has("tolerance")) {
-      if (!measured_mass_ && !measured_density_) p.fail("tolerance", "a tolerance needs measured_mass or measured_bulk_density");
-      tolerance_ = p.real("tolerance");
-    }
-    resolution_ = static_cast<int>(p.integer("resolution"));
+    measured_mass_ = s.measured_mass;
+    measured_density_ = s.measured_bulk_density;
+    if (s.tolerance && !measured_mass_ && !measured_density_)
+      p.fail("tolerance", "a tolerance needs measured_mass or measured_bulk_density");
+    tolerance_ = s.tolerance;
+    resolution_ = s.resolution;
   }
 
   long long every(Real) const override { return 0; }
@@ -120,7 +164,7 @@ class MassCheckObserver final : public Observer {
 };
 
 std::unique_ptr<Observer> make(const ParamTable& p, const BuildContext& ctx) {
-  return std::make_unique<MassCheckObserver>(p, ctx);
+  return std::make_unique<MassCheckObserver>(settings_schema().read(p), p, ctx);
 }
 
 void register_all(Registrar& r) {
@@ -128,17 +172,7 @@ void register_all(Registrar& r) {
       "mass_check", &make,
       "Mass and bulk density of the particles inside a cylindrical vessel at the end of the run (default: the "
       "paper's vessel, inner radius 47.5 mm, height 45 mm), against a measured mass; tolerance exceeded = exit 3",
-      {
-          ParamSpec::string("wall", "Take base centre and axis (and radius, unless given) from this wall's frame").opt().names_a("walls"),
-          ParamSpec::vec3("base_centre", "m", "Centre of the vessel's inner bottom").def(Vec3(0, 0, 0)),
-          ParamSpec::vec3("axis", "", "Vessel axis, bottom to top").def(Vec3(0, 0, 1)),
-          ParamSpec::real("inner_radius", "m", "Inner radius (default 0.0475, the paper's vessel; or the wall's)").positive().opt(),
-          ParamSpec::real("height", "m", "Height counted, bottom to rim plane (default 0.045, the paper's vessel)").positive().opt(),
-          ParamSpec::real("measured_mass", "kg", "Measured mass of the filled vessel").positive().opt(),
-          ParamSpec::real("measured_bulk_density", "kg/m^3", "Measured bulk density (measured mass = this x vessel volume)").positive().opt(),
-          ParamSpec::real("tolerance", "", "Largest accepted |relative error| of the mass; larger fails the run").positive().opt(),
-          ParamSpec::integer("resolution", "Grid cells per smallest radius for bodies cut by the vessel boundary").range(2, 1000).def(24),
-      });
+      settings_schema().specs());
 }
 
 }  // namespace
