@@ -18,10 +18,10 @@ double LinearFit::std_error(int column) const {
   return std::sqrt(sigma2() * xtx_inverse(column, column));
 }
 
-LinearFit fit_linear(const Eigen::MatrixXd& x, const Eigen::VectorXd& z, double tolerance) {
+LinearFit fit_linear(const Eigen::MatrixXd& x, const Eigen::VectorXd& z, double tolerance, bool covariance) {
   std::vector<int> rows(static_cast<std::size_t>(x.rows()));
   for (long i = 0; i < x.rows(); ++i) rows[static_cast<std::size_t>(i)] = static_cast<int>(i);
-  return fit_linear_rows(x, z, rows, tolerance);
+  return fit_linear_rows(x, z, rows, tolerance, covariance);
 }
 
 LinearFit fit_linear_rows(const Eigen::MatrixXd& x_all, const Eigen::VectorXd& z_all, const std::vector<int>& rows,

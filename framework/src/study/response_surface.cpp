@@ -26,11 +26,7 @@ Eigen::MatrixXd select_columns(const Eigen::MatrixXd& m, const std::vector<int>&
   return out;
 }
 
-double residual_ss(const Eigen::MatrixXd& x, const Eigen::VectorXd& y) {
-  std::vector<int> rows(static_cast<std::size_t>(x.rows()));
-  for (long i = 0; i < x.rows(); ++i) rows[static_cast<std::size_t>(i)] = static_cast<int>(i);
-  return fit_linear_rows(x, y, rows, 1e-9, false).sse;
-}
+double residual_ss(const Eigen::MatrixXd& x, const Eigen::VectorXd& y) { return fit_linear(x, y, 1e-9, false).sse; }
 }  // namespace
 
 std::vector<int> replicate_groups(const Eigen::MatrixXd& x, double tol) {

@@ -18,12 +18,6 @@ namespace {
 // cannot estimate it (the study module's rank rule, shared by every least-squares fit of the trace).
 constexpr double kAliasTolerance = 1e-9;
 
-std::vector<int> all_rows(Eigen::Index n) {
-  std::vector<int> rows(static_cast<std::size_t>(n));
-  for (Eigen::Index i = 0; i < n; ++i) rows[static_cast<std::size_t>(i)] = static_cast<int>(i);
-  return rows;
-}
-
 // Satterthwaite: degrees of freedom of s2e / n + s2m / R from those of its two estimates.
 double satterthwaite(const Problem& p) {
   const double va = p.s2e / p.n.mean(), vb = p.s2m / p.R;
@@ -75,7 +69,7 @@ Eigen::VectorXd project_out(const Eigen::VectorXd& a, const Eigen::MatrixXd& J, 
   const Eigen::VectorXd sw = w.array().sqrt();
   const Eigen::MatrixXd A = sw.asDiagonal() * J;
   // The projection on the columns' span: an aliased column adds nothing to it, so its coefficient stays 0.
-  return a - J * study::fit_linear_rows(A, sw.asDiagonal() * a, all_rows(A.rows()), 1e-9, false).beta;
+  return a - J * study::fit_linear(A, sw.asDiagonal() * a, kAliasTolerance, false).beta;
 }
 
 Fit fit(const Problem& p, const Columns& X, const std::vector<bool>& use) {
@@ -102,8 +96,7 @@ Fit fit(const Problem& p, const Columns& X, const std::vector<bool>& use) {
   f.at_bound.assign(static_cast<std::size_t>(q), false);
   f.cov = Eigen::MatrixXd::Zero(q, q);
   if (q > 0) {
-    const std::vector<int> every = all_rows(m);
-    if (study::fit_linear_rows(A, b, every, kAliasTolerance, false).rank < q) return f;
+    if (study::fit_linear(A, b, kAliasTolerance, false).rank < q) return f;
     // Bounded least squares by an active set: a coefficient that leaves its range is fixed at the bound it
     // crossed (the worst first) and the others refitted, so the calibration stays where the parameters are
     // physical and where the finite differences were taken.
@@ -118,7 +111,7 @@ Fit fit(const Problem& p, const Columns& X, const std::vector<bool>& use) {
       for (std::size_t i = 0; i < free.size(); ++i) Af.col(static_cast<Eigen::Index>(i)) = A.col(free[i]);
       // The free columns are a subset of full-rank columns: none is aliased, so the solver's covariance is
       // (Af' Af)^-1 over all of them.
-      const study::LinearFit lf = study::fit_linear_rows(Af, rhs, every, kAliasTolerance);
+      const study::LinearFit lf = study::fit_linear(Af, rhs, kAliasTolerance);
       double worst = 0;
       Eigen::Index wk = -1;
       for (std::size_t i = 0; i < free.size(); ++i) {

@@ -23,7 +23,9 @@ struct LinearFit {
 
 // Fits z ~ X over all rows. Aliasing is decided in column order (a column is dropped when its part orthogonal
 // to the earlier kept columns is below `tolerance` times its norm), so the declared model's columns go first.
-LinearFit fit_linear(const Eigen::MatrixXd& x, const Eigen::VectorXd& z, double tolerance = 1e-9);
+// covariance = false: as for fit_linear_rows below.
+LinearFit fit_linear(const Eigen::MatrixXd& x, const Eigen::VectorXd& z, double tolerance = 1e-9,
+                     bool covariance = true);
 
 // Same over the rows listed in `rows`. covariance = false leaves xtx_inverse zero (and std_error meaningless):
 // for callers that need only beta and sse (a profile likelihood), which are the same numbers either way.
