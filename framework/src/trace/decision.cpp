@@ -6,7 +6,7 @@
 namespace granum::trace::detail {
 
 std::string evidence_refusal(const GateEvidence& e, double alpha) {
-  if (e.p_adjusted < alpha && e.delta_bic < 0) return "";
+  if (has_evidence(e.p_adjusted, e.delta_bic, alpha)) return "";
   return fmt::format("{} does not explain the residual (p = {:.3g}, adjusted over {} {} {:.3g}, delta BIC = {:.3g})",
                      e.name, e.p_value, e.family, e.family == 1 ? "hypothesis" : "hypotheses", e.p_adjusted,
                      e.delta_bic);

@@ -26,7 +26,11 @@ struct GateEvidence {
   std::string loo_scope;     // what the LOO error is over when not every condition (" of the interpolated conditions")
 };
 
-// Gate 1: the evidence. "" when the candidate is significant after the family correction and lowers the BIC.
+// The evidence gate's rule: significant after the family correction, and a lower BIC.
+inline bool has_evidence(double p_adjusted, double delta_bic, double alpha) {
+  return p_adjusted < alpha && delta_bic < 0;
+}
+// Gate 1: the evidence. "" when has_evidence holds.
 std::string evidence_refusal(const GateEvidence& e, double alpha);
 // Gates 2-4, for a candidate with evidence: confounding, a rival it cannot be told apart from, the
 // leave-one-condition-out error. "" when it passes them.

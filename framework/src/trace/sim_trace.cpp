@@ -240,23 +240,17 @@ std::vector<SimPair> collinear_pairs(const SimTraceSpec& spec, const Problem& p,
 }
 
 // Step 4: which candidate, if any, is added (sets res.decision, and res.added with its strength when one is): the
-// evaluated candidates by BIC, each through the gates both traces apply (decision.hpp); the first that passes them
-// is added.
-void decide(const SimTraceSpec& spec, const std::vector<SimCandidateResult>& cand, SimTraceResult& res) {
-  std::vector<std::size_t> order;
-  for (std::size_t j = 0; j < cand.size(); ++j)
-    if (cand[j].evaluated) order.push_back(j);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return cand[a].delta_bic < cand[b].delta_bic; });
-  auto has_evidence = [&](const SimCandidateResult& r) {
-    return r.evaluated && r.status == "ok" && r.p_holm < spec.alpha && r.delta_bic < 0;
-  };
+// candidates in rank order (`ranked`: evaluated by BIC, then the rest), each through the gates both traces apply
+// (decision.hpp); the first that passes them is added.
+void decide(const SimTraceSpec& spec, const std::vector<SimCandidateResult>& ranked, SimTraceResult& res) {
+  const std::size_t evaluated = static_cast<std::size_t>(
+      std::count_if(ranked.begin(), ranked.end(), [](const SimCandidateResult& r) { return r.evaluated; }));
   auto evidence_of = [&](const SimCandidateResult& b) {
     detail::GateEvidence e;
     e.name = b.name;
     e.p_value = b.p_value;
     e.p_adjusted = b.p_holm;
-    e.family = order.size();
+    e.family = evaluated;
     e.delta_bic = b.delta_bic;
     if (b.vif >= spec.vif_limit)
       e.confounded = fmt::format("its signature is that of declared parameter {} (VIF {:.3g})", b.closest_parameter, b.vif);
@@ -265,8 +259,10 @@ void decide(const SimTraceSpec& spec, const std::vector<SimCandidateResult>& can
     for (const auto& pr : res.not_separable) {
       const std::string other = pr.a == b.name ? pr.b : (pr.b == b.name ? pr.a : "");
       if (other.empty()) continue;
-      for (const auto& r : cand)
-        if (r.name == other && has_evidence(r)) e.rival = other + " (" + pr.advice + ")";
+      for (const auto& r : ranked)
+        if (r.name == other && r.evaluated && r.status == "ok" &&
+            detail::has_evidence(r.p_holm, r.delta_bic, spec.alpha))
+          e.rival = other + " (" + pr.advice + ")";
     }
     const bool before_estimable = res.error_before_linearised.loo_estimable;
     e.loo = b.loo_estimable && before_estimable ? b.loo_rmse : NAN;
@@ -285,8 +281,8 @@ void decide(const SimTraceSpec& spec, const std::vector<SimCandidateResult>& can
                                "p = {:.3g}): nothing added.", lof.f, lof.p_value);
     return;
   }
-  const detail::Decision d = detail::first_accepted(order.size(), [&](std::size_t i) {
-    const SimCandidateResult& c = cand[order[i]];
+  const detail::Decision d = detail::first_accepted(evaluated, [&](std::size_t i) {
+    const SimCandidateResult& c = ranked[i];
     const detail::GateEvidence e = evidence_of(c);
     std::string why = detail::evidence_refusal(e, spec.alpha);
     if (why.empty()) why = detail::attribution_refusal(e);
@@ -299,7 +295,7 @@ void decide(const SimTraceSpec& spec, const std::vector<SimCandidateResult>& can
     res.decision = detail::nothing_added(fmt::format("Significant residual (p = {:.3g})", lof.p_value), d);
     return;
   }
-  const auto& b = cand[order[*d.chosen]];
+  const auto& b = ranked[*d.chosen];
   res.added = b.name;
   res.added_is_switch = b.is_switch;
   res.added_strength = b.is_switch ? 1.0 : b.strength;
@@ -452,9 +448,7 @@ SimTraceResult run_simulation_trace(const SimTraceSpec& spec, const SimTraceOpti
   }
   res.not_separable = collinear_pairs(spec, p, J, G_all, cand, setup);
 
-  decide(spec, cand, res);
-
-  // The ranking: evaluated by BIC, then the rest.
+  // The ranking: evaluated by BIC, then the rest; the decision takes the candidates in this order.
   std::stable_sort(cand.begin(), cand.end(), [](const auto& a, const auto& b) {
     if (a.evaluated != b.evaluated) return a.evaluated;
     return a.evaluated && a.delta_bic < b.delta_bic;
@@ -462,6 +456,7 @@ SimTraceResult run_simulation_trace(const SimTraceSpec& spec, const SimTraceOpti
   int rank = 0;
   for (auto& r : cand)
     if (r.evaluated) r.rank = ++rank;
+  decide(spec, cand, res);
   res.ranking = cand;
 
   std::size_t added_j = K;
