@@ -18,13 +18,15 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The optimum of each target goal on `fit`'s response: the optimiser's report on `out`, optimum_NAME.json.
-void optimise_targets(const StudySpec& spec, const study::ResponseSurfaceFit& fit, const fs::path& fit_json,
-                      const fs::path& output, std::ostream& out, std::ostream& err, CampaignAnalysis& a) {
+// The optimum of each target goal on the response of `fit` (its JSON, as written to `fit_json`): the optimiser's
+// report on `out`, optimum_NAME.json.
+void optimise_targets(const StudySpec& spec, const std::string& response, const nlohmann::json& fit,
+                      const fs::path& fit_json, const fs::path& output, std::ostream& out, std::ostream& err,
+                      CampaignAnalysis& a) {
   for (const auto& g : spec.goals) {
-    if (g.response != fit.model.response || g.goal != "target") continue;
+    if (g.response != response || g.goal != "target") continue;
     study::OptimizeRequest rq;
-    rq.fits = {study::fit_file_from_json(study::fit_to_json(fit), fit_json.string())};
+    rq.fits = {study::fit_file_from_json(fit, fit_json.string())};
     rq.goals = {study::OptimizeGoal{study::GoalKind::Target, g.target, std::nullopt, std::nullopt}};
     rq.json = (output / ("optimum_" + g.response + ".json")).string();
     try {
@@ -76,11 +78,12 @@ CampaignAnalysis analyse_campaign(const StudySpec& spec, const CampaignResult& r
       auto fit = study::fit_response_surface(x, y, names, coding, terms);
       fit.model.response = name;
       const fs::path fj = output / ("fit_" + name + ".json");
-      io::write_json(fj, study::fit_to_json(fit));
+      const nlohmann::json fit_json = study::fit_to_json(fit);
+      io::write_json(fj, fit_json);
       a.fits.push_back(fj);
       out << fmt::format("response {}: R2 = {:.4f}, adj R2 = {:.4f}, pred R2 = {:.4f}; fit written to {}\n", name,
                          fit.r2, fit.adj_r2, fit.pred_r2, fj.string());
-      optimise_targets(spec, fit, fj, output, out, err, a);
+      optimise_targets(spec, name, fit_json, fj, output, out, err, a);
     } catch (const std::exception& e) {
       a.errors.push_back(fmt::format("cannot fit response {}: {}", name, e.what()));
     }
