@@ -10,7 +10,8 @@ namespace granum {
 SvgDocument::SvgDocument(double width, double height) : width_(width), height_(height) {}
 
 namespace {
-void append_attributes(std::string& to, std::initializer_list<SvgAttribute> attributes) {
+template <class Attributes>
+void append_attributes(std::string& to, const Attributes& attributes) {
   for (const SvgAttribute& a : attributes) {
     to += ' ';
     to += a.name;
@@ -21,7 +22,7 @@ void append_attributes(std::string& to, std::initializer_list<SvgAttribute> attr
 }
 }  // namespace
 
-void SvgDocument::element(std::string_view tag, std::initializer_list<SvgAttribute> attributes, std::string_view text) {
+void SvgDocument::element(std::string_view tag, const std::vector<SvgAttribute>& attributes, std::string_view text) {
   body_ += '<';
   body_ += tag;
   append_attributes(body_, attributes);

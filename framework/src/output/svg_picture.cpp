@@ -63,14 +63,11 @@ std::string drum_section_svg(const DrumSection& aor, const DrumPictureOptions& o
     // The fit over its own x-range, extended by 10 % at each end so the line is visible beyond the points.
     const Real ext = 0.1 * (aor.fit_x_max - aor.fit_x_min);
     const Real x0 = aor.fit_x_min - ext, x1 = aor.fit_x_max + ext;
-    if (aor.valid)
-      doc.element("line", {{"class", "fit"}, {"x1", px2(X(x0))}, {"y1", px2(Y(aor.slope * x0 + aor.intercept))},
-                           {"x2", px2(X(x1))}, {"y2", px2(Y(aor.slope * x1 + aor.intercept))}, {"stroke", "red"},
-                           {"stroke-width", "2"}});
-    else  // a fitted line that is not a valid measurement is dashed
-      doc.element("line", {{"class", "fit"}, {"x1", px2(X(x0))}, {"y1", px2(Y(aor.slope * x0 + aor.intercept))},
-                           {"x2", px2(X(x1))}, {"y2", px2(Y(aor.slope * x1 + aor.intercept))}, {"stroke", "red"},
-                           {"stroke-width", "2"}, {"stroke-dasharray", "8 5"}});
+    std::vector<SvgAttribute> line{{"class", "fit"}, {"x1", px2(X(x0))}, {"y1", px2(Y(aor.slope * x0 + aor.intercept))},
+                                   {"x2", px2(X(x1))}, {"y2", px2(Y(aor.slope * x1 + aor.intercept))},
+                                   {"stroke", "red"}, {"stroke-width", "2"}};
+    if (!aor.valid) line.push_back({"stroke-dasharray", "8 5"});  // a fit that is not a valid measurement: dashed
+    doc.element("line", line);
     // The angle: a horizontal reference from the lower end of the fitted line and an arc up to the line.
     const bool rising = aor.slope > 0;
     const Real xa = rising ? x0 : x1, ya = aor.slope * xa + aor.intercept;

@@ -22,7 +22,8 @@ public:
   SvgDocument(double width, double height);
   // Any element with the given attributes, and its text content when not empty (both escaped): for pictures that
   // tag their elements (class, data-*) so that tools and tests can find them.
-  void element(std::string_view tag, std::initializer_list<SvgAttribute> attributes, std::string_view text = {});
+  // The attributes may be a braced list, or a vector built up when some depend on the picture.
+  void element(std::string_view tag, const std::vector<SvgAttribute>& attributes, std::string_view text = {});
   void rect(double x, double y, double w, double h, const std::string& fill, const std::string& stroke = "none");
   void line(double x1, double y1, double x2, double y2, const std::string& stroke, double width = 1.0,
             const std::string& dash = "");
